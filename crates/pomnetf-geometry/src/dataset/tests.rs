@@ -1,0 +1,57 @@
+use super::*;
+use crate::AlwaysReachable;
+
+fn small(seed: u64) -> Dataset {
+    let scene = Scene::builtin("tabletop").unwrap();
+    let objects =
+        vec![Object::builtin("004_sugar_box").unwrap(), Object::builtin("025_mug").unwrap()];
+    let cfg = DatasetConfig { tuples_per_object: 700, seed, sampler: PairSamplerConfig::default() };
+    generate(&scene, &objects, &AlwaysReachable, &cfg, false)
+}
+
+#[test]
+fn generation_is_deterministic_and_consistent() {
+    let a = small(1);
+    assert_eq!(a.len(), 1400);
+    assert_eq!(a, small(1));
+    assert_ne!(a.starts, small(2).starts);
+    assert_eq!(a.object_index.iter().filter(|&&o| o == 1).count(), 700);
+    let scene = Scene::builtin("tabletop").unwrap();
+    let sugar = Object::builtin("004_sugar_box").unwrap();
+    for i in (0..700).step_by(37) {
+        let want = crate::speed::speed(&scene, &sugar, &AlwaysReachable, &a.starts[i]);
+        assert_eq!(a.at_start[i], want);
+    }
+    assert!(a.header.valid_start_fraction > 0.0 && a.header.valid_start_fraction < 1.0);
+    for s in a.at_start.iter().chain(&a.at_goal) {
+        assert!(
+            s.speed >= scene.speed.min_speed() - 1e-12 && s.speed <= scene.speed.s_const + 1e-12
+        );
+    }
+}
+
+#[test]
+fn write_read_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sub/data.safetensors");
+    let a = small(4);
+    write(&path, &a).unwrap();
+    let b = read(&path).unwrap();
+    assert_eq!(a, b);
+    // Overwriting leaves no temporary files behind.
+    write(&path, &a).unwrap();
+    assert_eq!(std::fs::read_dir(path.parent().unwrap()).unwrap().count(), 1);
+}
+
+#[test]
+fn foreign_files_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("junk.safetensors");
+    std::fs::write(&path, b"not a dataset").unwrap();
+    let err = read(&path).unwrap_err().to_string();
+    assert!(err.contains("junk.safetensors") && err.contains("safetensors"), "{err}");
+    let empty = safetensors::serialize(Vec::<(&str, TensorView<'_>)>::new(), None).unwrap();
+    std::fs::write(&path, empty).unwrap();
+    let err = read(&path).unwrap_err().to_string();
+    assert!(err.contains("not a pomnetf dataset"), "{err}");
+}

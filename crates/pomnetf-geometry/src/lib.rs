@@ -1,0 +1,27 @@
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+pub mod dataset;
+pub mod distance;
+pub mod error;
+pub mod field;
+mod format;
+pub mod load;
+pub mod math;
+pub mod object;
+pub mod pose;
+pub mod reach;
+pub mod sample;
+pub mod scene;
+pub mod shape;
+pub mod speed;
+
+pub use error::{Error, MeshErrorKind, Result};
+pub use field::{ConstantSpeedField, TimeField, TimeSample};
+pub use math::Real;
+pub use object::{CollisionModel, Object, Split};
+pub use pose::{POSE_DIM, Pose, PoseMetric};
+pub use reach::{AlwaysReachable, Reachability};
+pub use scene::{Obstacle, ObstacleKind, Scene, SpeedConstants, Support};
+pub use shape::Primitive;
+pub use speed::SpeedSample;

@@ -1,0 +1,222 @@
+//! Scenes: workspace bounds for the object frame, obstacles, the robot's base, support surfaces and
+//! the speed constants of Eq. 11.
+//!
+//! Scenes are read from TOML (see `docs/formats.md`) by [`Scene::from_toml_file`] or taken from the
+//! built-ins [`Scene::builtin`] (`tabletop`, `u_tunnel`, `cabinet`, embedded from `data/scenes/`).
+//! Distance queries against a scene live in [`crate::distance`].
+
+use std::path::{Path, PathBuf};
+
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
+use parry3d_f64::shape::SharedShape;
+
+use crate::error::{Error, Result};
+use crate::format;
+use crate::math::{Isometry3, Point3, Real, Vector3};
+use crate::pose::Pose;
+use crate::shape::Primitive;
+
+/// Names of the built-in scenes, in the paper's order.
+pub const BUILTIN_SCENES: [&str; 3] = ["tabletop", "u_tunnel", "cabinet"];
+
+/// A manipulation scene. Obstacles are fixed at construction, so the bounding volume hierarchy
+/// over them stays valid; read them through [`Scene::obstacles`].
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The scene's name.
+    pub name: String,
+    /// One line on what the scene is.
+    pub description: String,
+    /// Where the scene came from: a file path or `builtin:<name>`.
+    pub source: PathBuf,
+    /// Bounds of the object frame's origin, world frame, meters.
+    pub workspace: Aabb,
+    /// `world_from_base` of the robot.
+    pub world_from_base: Isometry3<Real>,
+    /// Surfaces an object may rest on (for intermediate placements).
+    pub supports: Vec<Support>,
+    /// The speed constants of Eq. 11.
+    pub speed: SpeedConstants,
+    obstacles: Vec<Obstacle>,
+    bvh: Bvh,
+}
+
+/// One obstacle: a convex shape or a convex decomposition, fixed in the world.
+#[derive(Debug, Clone)]
+pub struct Obstacle {
+    /// The obstacle's name, unique in its scene.
+    pub name: String,
+    /// What the scene file said it is.
+    pub kind: ObstacleKind,
+    /// `world_from_obstacle`: the pose given in the scene file.
+    pub world_from_obstacle: Isometry3<Real>,
+    /// `world_from_shape`: where `shape` sits (differs from `world_from_obstacle` only by the
+    /// axis correction of cylinders).
+    pub world_from_shape: Isometry3<Real>,
+    /// The collision shape, solid.
+    pub shape: SharedShape,
+}
+
+/// The kind of an obstacle as given in the scene file.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ObstacleKind {
+    /// A primitive with its dimensions.
+    Primitive(Primitive),
+    /// A triangle mesh from a file, made solid by its convex hull or a convex decomposition.
+    Mesh {
+        /// The mesh file, resolved against the scene file's folder.
+        path: PathBuf,
+        /// Uniform scale applied to the file's coordinates.
+        scale: Real,
+        /// `convex_hull` or `convex_decomposition`.
+        collision: String,
+        /// Half extents of the mesh's bounding box after scaling, meters.
+        half_extents: Vector3<Real>,
+    },
+}
+
+/// A planar rectangle an object may rest on; its normal is the local +z axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Support {
+    /// The support's name.
+    pub name: String,
+    /// `world_from_support`: origin at the rectangle's center, on the surface.
+    pub world_from_support: Isometry3<Real>,
+    /// Full side lengths along the local x and y axes, meters.
+    pub size: [Real; 2],
+}
+
+/// The constants of the speed S* of Eq. 11.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedConstants {
+    /// Clearance below which the speed is minimal, meters. Default in the built-ins: 0.005.
+    pub d_min: Real,
+    /// Clearance above which the speed is maximal, meters. Default in the built-ins: 0.05.
+    pub d_max: Real,
+    /// The maximal speed, (normalized units per second). Default in the built-ins: 1.0.
+    pub s_const: Real,
+}
+
+impl SpeedConstants {
+    /// S* for an effective clearance `d * IK_r`: `s_const / d_max * clip(d_eff, d_min, d_max)`.
+    #[inline]
+    pub fn speed_of_clearance(&self, clearance: Real) -> Real {
+        self.s_const / self.d_max * clearance.clamp(self.d_min, self.d_max)
+    }
+
+    /// The lowest speed S* can take.
+    pub fn min_speed(&self) -> Real {
+        self.s_const * self.d_min / self.d_max
+    }
+}
+
+impl Scene {
+    /// A built-in scene by name (one of [`BUILTIN_SCENES`]).
+    pub fn builtin(name: &str) -> Result<Scene> {
+        let text = match name {
+            "tabletop" => include_str!("../../../data/scenes/tabletop.toml"),
+            "u_tunnel" => include_str!("../../../data/scenes/u_tunnel.toml"),
+            "cabinet" => include_str!("../../../data/scenes/cabinet.toml"),
+            _ => {
+                return Err(Error::UnknownName {
+                    what: "scene",
+                    name: name.to_string(),
+                    known: BUILTIN_SCENES.join(", "),
+                });
+            }
+        };
+        let source = PathBuf::from(format!("builtin:{name}"));
+        let data_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scenes");
+        format::parse_scene(text, &source, &data_dir)
+    }
+
+    /// A scene from a TOML file. Mesh paths in it are relative to the file's folder.
+    pub fn from_toml_file(path: &Path) -> Result<Scene> {
+        let text = crate::load::read_text(path)?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        format::parse_scene(&text, path, dir)
+    }
+
+    /// A scene from TOML text; `source` names it in errors, `dir` resolves mesh paths.
+    pub fn from_toml_str(text: &str, source: &Path, dir: &Path) -> Result<Scene> {
+        format::parse_scene(text, source, dir)
+    }
+
+    /// A built-in name or a path to a `.toml` file.
+    pub fn resolve(name_or_path: &str) -> Result<Scene> {
+        if BUILTIN_SCENES.contains(&name_or_path) {
+            return Scene::builtin(name_or_path);
+        }
+        let path = Path::new(name_or_path);
+        if path.extension().is_some_and(|e| e == "toml") || path.exists() {
+            return Scene::from_toml_file(path);
+        }
+        Err(Error::UnknownName {
+            what: "scene",
+            name: name_or_path.to_string(),
+            known: BUILTIN_SCENES.join(", "),
+        })
+    }
+
+    /// A scene from parts; builds the hierarchy over the obstacles.
+    #[allow(clippy::too_many_arguments, reason = "one argument per public field, all required")]
+    pub fn new(
+        name: String,
+        description: String,
+        source: PathBuf,
+        workspace: Aabb,
+        world_from_base: Isometry3<Real>,
+        supports: Vec<Support>,
+        speed: SpeedConstants,
+        obstacles: Vec<Obstacle>,
+    ) -> Scene {
+        let aabbs: Vec<Aabb> =
+            obstacles.iter().map(|o| o.shape.compute_aabb(&o.world_from_shape)).collect();
+        let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &aabbs);
+        Scene {
+            name,
+            description,
+            source,
+            workspace,
+            world_from_base,
+            supports,
+            speed,
+            obstacles,
+            bvh,
+        }
+    }
+
+    /// The obstacles, in file order.
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// The bounding volume hierarchy over the obstacles' world AABBs; leaf `i` is obstacle `i`.
+    pub fn bvh(&self) -> &Bvh {
+        &self.bvh
+    }
+
+    /// True when the object frame's origin of `pose` lies inside the workspace bounds.
+    pub fn in_workspace(&self, pose: &Pose) -> bool {
+        self.workspace.contains_local_point(&Point3::new(pose.x, pose.y, pose.z))
+    }
+}
+
+impl Obstacle {
+    /// An obstacle of a primitive at `world_from_obstacle`.
+    pub fn primitive(
+        name: &str,
+        primitive: Primitive,
+        world_from_obstacle: Isometry3<Real>,
+    ) -> Obstacle {
+        let (frame_from_parry, shape) = primitive.to_shared();
+        Obstacle {
+            name: name.to_string(),
+            kind: ObstacleKind::Primitive(primitive),
+            world_from_obstacle,
+            world_from_shape: world_from_obstacle * frame_from_parry,
+            shape,
+        }
+    }
+}
