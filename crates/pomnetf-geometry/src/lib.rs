@@ -16,6 +16,9 @@ pub mod scene;
 pub mod shape;
 pub mod speed;
 
+/// parry3d (f64), whose shapes and boxes appear in this crate's API.
+pub use parry3d_f64 as parry;
+
 pub use error::{Error, MeshErrorKind, Result};
 pub use field::{ConstantSpeedField, TimeField, TimeSample};
 pub use math::Real;

@@ -62,6 +62,8 @@ pub struct Object {
     pub source: PathBuf,
     /// The embedded set's split; `None` for objects loaded from files.
     pub split: Option<Split>,
+    /// One line on what the model is (from the manifest); empty for meshes.
+    pub description: String,
     /// `obj_from_file`: the translation that re-centered the file's coordinates.
     pub obj_from_file: Isometry3<Real>,
     parts: Vec<(Isometry3<Real>, SharedShape)>,
@@ -94,16 +96,23 @@ const MANIFEST_SOURCE: &str = "builtin:data/objects/manifest.toml";
 impl Object {
     /// An object from convex parts given in any frame; the parts are re-centered on their
     /// bounding-box center. `surface` is the visible surface in the same frame, or `None` to use
-    /// the parts' own surfaces.
+    /// the parts' own surfaces. An empty list of parts is an error.
     pub fn from_parts(
         name: &str,
         source: PathBuf,
         parts: Vec<(Isometry3<Real>, SharedShape)>,
         surface: Option<TriangleMesh>,
-    ) -> Object {
-        assert!(!parts.is_empty(), "an object needs at least one convex part");
+    ) -> Result<Object> {
+        if parts.is_empty() {
+            return Err(Error::invalid(
+                source,
+                "parts",
+                "[]",
+                "an object needs at least one convex part",
+            ));
+        }
         let center = crate::format::compound_aabb(&parts).center().coords;
-        Object::centered(name, source, parts, surface, center)
+        Ok(Object::centered(name, source, parts, surface, center))
     }
 
     /// The object with its frame's origin at `center` (in the frame of the inputs).
@@ -137,6 +146,7 @@ impl Object {
             name: name.to_string(),
             source,
             split: None,
+            description: String::new(),
             obj_from_file,
             parts,
             collision,
@@ -151,8 +161,8 @@ impl Object {
     /// An embedded object by its name in `data/objects/manifest.toml`.
     pub fn builtin(name: &str) -> Result<Object> {
         let manifest = manifest()?;
-        let entry =
-            manifest.objects.iter().find(|o| o.name == name).ok_or_else(|| Error::UnknownName {
+        let index = manifest.objects.iter().position(|o| o.name == name).ok_or_else(|| {
+            Error::UnknownName {
                 what: "object",
                 name: name.to_string(),
                 known: manifest
@@ -161,9 +171,9 @@ impl Object {
                     .map(|o| o.name.as_str())
                     .collect::<Vec<_>>()
                     .join(", "),
-            })?;
-        let index = manifest.objects.iter().position(|o| o.name == name).unwrap_or(0);
-        object_of_entry(entry, index)
+            }
+        })?;
+        object_of_entry(&manifest.objects[index], index)
     }
 
     /// A mesh file (`.obj` or `.stl`), re-centered on its bounding-box center.
@@ -294,15 +304,33 @@ pub fn builtin_objects(split: Option<Split>) -> Result<Vec<Object>> {
         .collect()
 }
 
-fn manifest() -> Result<ManifestFile> {
-    parse_manifest(MANIFEST, Path::new(MANIFEST_SOURCE))
+/// The embedded manifest, parsed once.
+fn manifest() -> Result<&'static ManifestFile> {
+    static PARSED: std::sync::OnceLock<std::result::Result<ManifestFile, String>> =
+        std::sync::OnceLock::new();
+    PARSED
+        .get_or_init(|| {
+            parse_manifest(MANIFEST, Path::new(MANIFEST_SOURCE)).map_err(|e| e.to_string())
+        })
+        .as_ref()
+        .map_err(|message| Error::Parse {
+            path: PathBuf::from(MANIFEST_SOURCE),
+            message: message.clone(),
+        })
 }
 
 /// Parses an object manifest (the format of `data/objects/manifest.toml`) and builds every
-/// object in it, so that a broken entry is found at once.
+/// object in it, so that a broken entry is found at once. Mesh parts resolve against the folder
+/// of `source`.
 pub fn objects_from_manifest_str(text: &str, source: &Path) -> Result<Vec<Object>> {
     let manifest = parse_manifest(text, source)?;
-    manifest.objects.iter().enumerate().map(|(i, o)| object_of_entry_at(o, i, source)).collect()
+    let dir = source.parent().unwrap_or(Path::new("."));
+    manifest
+        .objects
+        .iter()
+        .enumerate()
+        .map(|(i, o)| object_of_entry_at(o, i, source, dir))
+        .collect()
 }
 
 fn parse_manifest(text: &str, source: &Path) -> Result<ManifestFile> {
@@ -340,22 +368,28 @@ fn parse_manifest(text: &str, source: &Path) -> Result<ManifestFile> {
 }
 
 fn object_of_entry(entry: &ManifestObject, index: usize) -> Result<Object> {
-    object_of_entry_at(entry, index, Path::new(MANIFEST_SOURCE))
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/objects");
+    object_of_entry_at(entry, index, Path::new(MANIFEST_SOURCE), &dir)
 }
 
-fn object_of_entry_at(entry: &ManifestObject, index: usize, source: &Path) -> Result<Object> {
-    let _ = &entry.description;
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/objects");
+/// Builds one manifest entry; mesh parts resolve against `dir`.
+fn object_of_entry_at(
+    entry: &ManifestObject,
+    index: usize,
+    source: &Path,
+    dir: &Path,
+) -> Result<Object> {
     let mut parts = Vec::new();
     for (j, part) in entry.parts.iter().enumerate() {
         let at = format!("objects[{index}].parts[{j}]");
-        let spec = part.check(source, &at, &dir)?;
+        let spec = part.check(source, &at, dir)?;
         let frame = pose_of(&part.xyz, &part.rpy);
         for (iso, shape) in spec.convex_parts(source, &at)? {
             parts.push((frame * iso, shape));
         }
     }
-    let mut object = Object::from_parts(&entry.name, source.to_path_buf(), parts, None);
+    let mut object = Object::from_parts(&entry.name, source.to_path_buf(), parts, None)?;
+    object.description = entry.description.clone();
     object.split = Some(entry.split);
     Ok(object)
 }

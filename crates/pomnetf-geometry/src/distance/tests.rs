@@ -29,7 +29,7 @@ fn unit_cube_scene() -> Scene {
 }
 
 fn object_of(p: Primitive) -> Object {
-    Object::from_parts("test", PathBuf::from("test"), vec![p.to_shared()], None)
+    Object::from_parts("test", PathBuf::from("test"), vec![p.to_shared()], None).unwrap()
 }
 
 #[track_caller]

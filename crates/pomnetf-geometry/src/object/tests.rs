@@ -6,7 +6,8 @@ use approx::assert_relative_eq;
 fn parts_are_recentered_on_their_box() {
     let (iso, cube) = Primitive::Box { size: Vector3::new(0.1, 0.2, 0.3) }.to_shared();
     let shifted = Isometry3::from_parts(Translation3::new(1.0, 2.0, 3.0), Default::default()) * iso;
-    let object = Object::from_parts("box", PathBuf::from("test"), vec![(shifted, cube)], None);
+    let object =
+        Object::from_parts("box", PathBuf::from("test"), vec![(shifted, cube)], None).unwrap();
     assert_relative_eq!(object.aabb().center().coords, Vector3::zeros(), epsilon = 1e-12);
     assert_relative_eq!(object.extents(), Vector3::new(0.1, 0.2, 0.3), epsilon = 1e-12);
     assert_relative_eq!(
@@ -19,7 +20,7 @@ fn parts_are_recentered_on_their_box() {
 #[test]
 fn cloud_is_64_points_on_the_surface_and_deterministic() {
     let (iso, cube) = Primitive::Box { size: Vector3::new(0.1, 0.2, 0.3) }.to_shared();
-    let object = Object::from_parts("box", PathBuf::from("test"), vec![(iso, cube)], None);
+    let object = Object::from_parts("box", PathBuf::from("test"), vec![(iso, cube)], None).unwrap();
     let cloud = object.cloud();
     assert_eq!(cloud.len(), N_CLOUD_POINTS);
     for p in cloud {
@@ -40,7 +41,8 @@ fn samples_inside_other_parts_are_dropped() {
     // Two overlapping boxes: no cloud point may lie strictly inside the other box.
     let (i0, a) = Primitive::Box { size: Vector3::new(0.2, 0.1, 0.1) }.to_shared();
     let (i1, b) = Primitive::Box { size: Vector3::new(0.1, 0.2, 0.1) }.to_shared();
-    let object = Object::from_parts("cross", PathBuf::from("test"), vec![(i0, a), (i1, b)], None);
+    let object =
+        Object::from_parts("cross", PathBuf::from("test"), vec![(i0, a), (i1, b)], None).unwrap();
     for p in object.cloud() {
         let in_a = p.x.abs() < 0.1 - 1e-6 && p.y.abs() < 0.05 - 1e-6 && p.z.abs() < 0.05 - 1e-6;
         let in_b = p.x.abs() < 0.05 - 1e-6 && p.y.abs() < 0.1 - 1e-6 && p.z.abs() < 0.05 - 1e-6;

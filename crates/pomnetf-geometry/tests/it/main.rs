@@ -2,6 +2,7 @@
 
 mod bad_input;
 mod data_files;
+mod meshes;
 mod ycb;
 
 use std::path::PathBuf;

@@ -1,0 +1,288 @@
+//! `pomnetf`: the command-line program. Each command prints JSON on stdout and, on failure, one
+//! clear error on stderr with a non-zero exit code.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+use clap::{Parser, Subcommand};
+use pomnetf_geometry::dataset::{self, DatasetConfig};
+use pomnetf_geometry::object::{Split, builtin_objects};
+use pomnetf_geometry::sample::PairSamplerConfig;
+use pomnetf_geometry::speed::speed_batch;
+use pomnetf_geometry::{AlwaysReachable, CollisionModel, Object, Pose, Scene, SpeedSample};
+use serde_json::{Value, json};
+
+mod render;
+mod report;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "pomnetf",
+    version,
+    about = "Prehensile object manipulation with neural time fields"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Clearance d and speed S* (Eq. 11) of an object at each pose of a list.
+    Speed {
+        /// A built-in scene (tabletop, u_tunnel, cabinet) or a scene TOML file.
+        #[arg(long)]
+        scene: String,
+        /// A built-in object name or an .obj/.stl mesh file.
+        #[arg(long)]
+        object: String,
+        /// A JSON file holding a list of [x, y, z, roll, pitch, yaw] (meters, radians).
+        #[arg(long)]
+        poses: PathBuf,
+    },
+    /// Generates a training dataset (safetensors) of start/goal pairs with their speeds.
+    GenData {
+        /// A built-in scene or a scene TOML file.
+        #[arg(long)]
+        scene: String,
+        /// `seen`, `unseen`, `all`, comma-separated built-in names, or a folder of meshes.
+        #[arg(long)]
+        objects: String,
+        /// Tuples per object.
+        #[arg(long)]
+        tuples: usize,
+        /// Seed of the sampler.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// A TOML file with the pair sampler's settings (see docs/formats.md).
+        #[arg(long)]
+        sampler: Option<PathBuf>,
+        /// The output file (.safetensors).
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Scene inspection.
+    Scene {
+        #[command(subcommand)]
+        command: SceneCommand,
+    },
+    /// Pictures.
+    Render {
+        #[command(subcommand)]
+        command: RenderCommand,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+enum SceneCommand {
+    /// The resolved scene as JSON: bounds, robot base, speed constants, every obstacle.
+    Show {
+        /// A built-in scene or a scene TOML file.
+        #[arg(long)]
+        scene: String,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+enum RenderCommand {
+    /// Three orthographic views of a scene, with an object drawn at the given poses.
+    Scene {
+        /// A built-in scene or a scene TOML file.
+        #[arg(long)]
+        scene: String,
+        /// A built-in object name or an .obj/.stl mesh file.
+        #[arg(long, requires = "poses")]
+        object: Option<String>,
+        /// A JSON file holding a list of [x, y, z, roll, pitch, yaw].
+        #[arg(long, requires = "object")]
+        poses: Option<PathBuf>,
+        /// The picture: .png or .svg.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli.command) {
+        Ok(value) => {
+            println!("{}", serde_json::to_string_pretty(&value).expect("JSON values serialize"));
+            ExitCode::SUCCESS
+        }
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(command: Command) -> anyhow::Result<Value> {
+    match command {
+        Command::Speed { scene, object, poses } => speed(&scene, &object, &poses),
+        Command::GenData { scene, objects, tuples, seed, sampler, out } => {
+            gen_data(&scene, &objects, tuples, seed, sampler.as_deref(), &out)
+        }
+        Command::Scene { command: SceneCommand::Show { scene } } => {
+            Ok(report::scene_json(&load_scene(&scene)?))
+        }
+        Command::Render { command: RenderCommand::Scene { scene, object, poses, out } } => {
+            let scene = load_scene(&scene)?;
+            let placed_object = object.as_deref().map(load_object).transpose()?;
+            let pose_list = poses.as_deref().map(read_poses).transpose()?.unwrap_or_default();
+            let placed: Vec<render::Placed<'_>> = placed_object
+                .iter()
+                .map(|object| render::Placed { object, poses: &pose_list })
+                .collect();
+            render::render_scene(&scene, &placed, &out)?;
+            Ok(
+                json!({ "out": out.display().to_string(), "scene": scene.name, "poses": pose_list.len() }),
+            )
+        }
+    }
+}
+
+fn load_scene(name_or_path: &str) -> anyhow::Result<Scene> {
+    Ok(Scene::resolve(name_or_path)?)
+}
+
+fn load_object(name_or_path: &str) -> anyhow::Result<Object> {
+    Ok(Object::resolve(name_or_path)?)
+}
+
+/// Reads a JSON list of poses. Coordinates are numbers; the strings "NaN", "inf" and "-inf" are
+/// read too, so that a non-finite value gets a clear error naming the pose and coordinate.
+fn read_poses(path: &Path) -> anyhow::Result<Vec<Pose>> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+    let value: Value = serde_json::from_str(&text)
+        .with_context(|| format!("{}: not valid JSON", path.display()))?;
+    let Value::Array(items) = value else {
+        bail!("{}: expected a list of [x, y, z, roll, pitch, yaw]", path.display());
+    };
+    let mut res = Vec::with_capacity(items.len());
+    for (i, item) in items.iter().enumerate() {
+        let coords = item.as_array().filter(|a| a.len() == 6).with_context(|| {
+            format!(
+                "{}: pose {i}: expected [x, y, z, roll, pitch, yaw], got {item}",
+                path.display()
+            )
+        })?;
+        let mut a = [0.0; 6];
+        for (k, c) in coords.iter().enumerate() {
+            a[k] = match c {
+                Value::Number(n) => n.as_f64(),
+                Value::String(s) => s.trim().parse::<f64>().ok(),
+                _ => None,
+            }
+            .with_context(|| {
+                format!("{}: pose {i}: coordinate {k} = {c} is not a number", path.display())
+            })?;
+        }
+        res.push(Pose { x: a[0], y: a[1], z: a[2], roll: a[3], pitch: a[4], yaw: a[5] });
+    }
+    pomnetf_geometry::error::check_poses_finite(&res)
+        .with_context(|| format!("{}", path.display()))?;
+    Ok(res.into_iter().map(Pose::wrapped).collect())
+}
+
+fn speed(scene: &str, object: &str, poses_path: &Path) -> anyhow::Result<Value> {
+    let scene = load_scene(scene)?;
+    let object = load_object(object)?;
+    let poses = read_poses(poses_path)?;
+    let mut out = vec![SpeedSample::default(); poses.len()];
+    let mut scratch = Vec::new();
+    speed_batch(&scene, &object, &AlwaysReachable, &poses, &mut out, &mut scratch);
+    let results: Vec<Value> = poses
+        .iter()
+        .zip(&out)
+        .map(|(p, s)| {
+            json!({
+                "pose": p.to_array(),
+                "distance": report::finite_or_null(s.distance),
+                "reach": s.reach,
+                "speed": s.speed,
+                "valid": s.is_valid(),
+            })
+        })
+        .collect();
+    Ok(json!({
+        "scene": scene.name,
+        "object": object.name,
+        "reachability": "always",
+        "speed_constants": { "d_min": scene.speed.d_min, "d_max": scene.speed.d_max, "s_const": scene.speed.s_const },
+        "results": results,
+    }))
+}
+
+/// The objects named by `--objects`: a split, a comma-separated list, a mesh folder or file.
+fn load_objects(spec: &str) -> anyhow::Result<Vec<Object>> {
+    let res = match spec {
+        "all" => builtin_objects(None)?,
+        "seen" => builtin_objects(Some(Split::Seen))?,
+        "unseen" => builtin_objects(Some(Split::Unseen))?,
+        _ if Path::new(spec).is_dir() => {
+            let mut files: Vec<PathBuf> = std::fs::read_dir(spec)
+                .with_context(|| spec.to_string())?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| {
+                    p.extension().and_then(|e| e.to_str()).is_some_and(|e| {
+                        e.eq_ignore_ascii_case("obj") || e.eq_ignore_ascii_case("stl")
+                    })
+                })
+                .collect();
+            files.sort();
+            if files.is_empty() {
+                bail!("{spec}: the folder holds no .obj or .stl mesh");
+            }
+            files
+                .iter()
+                .map(|f| Object::from_mesh_file(f, &CollisionModel::ConvexHull))
+                .collect::<Result<_, _>>()?
+        }
+        _ => spec.split(',').map(|name| load_object(name.trim())).collect::<anyhow::Result<_>>()?,
+    };
+    if res.is_empty() {
+        bail!("--objects {spec}: no objects selected");
+    }
+    Ok(res)
+}
+
+fn gen_data(
+    scene: &str,
+    objects: &str,
+    tuples: usize,
+    seed: u64,
+    sampler: Option<&Path>,
+    out: &Path,
+) -> anyhow::Result<Value> {
+    if tuples == 0 {
+        bail!("--tuples must be at least 1");
+    }
+    let scene = load_scene(scene)?;
+    let objects = load_objects(objects)?;
+    let sampler = match sampler {
+        Some(path) => {
+            let text =
+                std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+            toml::from_str::<PairSamplerConfig>(&text)
+                .with_context(|| format!("{}: not a pair sampler config", path.display()))?
+        }
+        None => PairSamplerConfig::default(),
+    };
+    let cfg = DatasetConfig { tuples_per_object: tuples, seed, sampler };
+    let started = Instant::now();
+    let data = dataset::generate(&scene, &objects, &AlwaysReachable, &cfg, true);
+    let generate_s = started.elapsed().as_secs_f64();
+    dataset::write(out, &data)?;
+    Ok(json!({
+        "out": out.display().to_string(),
+        "scene": scene.name,
+        "objects": objects.iter().map(|o| o.name.clone()).collect::<Vec<_>>(),
+        "tuples": data.len(),
+        "valid_start_fraction": data.header.valid_start_fraction,
+        "valid_goal_fraction": data.header.valid_goal_fraction,
+        "generate_seconds": generate_s,
+        "tuples_per_second": data.len() as f64 / generate_s.max(1e-9),
+    }))
+}

@@ -1,0 +1,244 @@
+//! End-to-end tests of the `pomnetf` program: JSON on stdout, clear errors and non-zero exits.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn pomnetf(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pomnetf")).args(args).output().expect("the binary runs")
+}
+
+#[track_caller]
+fn ok_json(args: &[&str]) -> Value {
+    let out = pomnetf(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "pomnetf {args:?} failed: {stderr}");
+    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
+}
+
+/// Runs a command that must fail; returns its stderr after checking it holds every `want`.
+#[track_caller]
+fn check_error(args: &[&str], want: &[&str]) -> String {
+    let out = pomnetf(args);
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!out.status.success(), "pomnetf {args:?} should fail");
+    assert_eq!(out.status.code(), Some(1), "a clean failure, not a panic: {stderr}");
+    assert!(out.stdout.is_empty(), "nothing on stdout on failure");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    for w in want {
+        assert!(stderr.contains(w), "stderr should contain `{w}`: {stderr}");
+    }
+    stderr
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+const SCENE: &str = r#"
+schema = 1
+name = "one_box"
+[workspace]
+min = [0.0, 0.0, 0.0]
+max = [1.0, 1.0, 1.0]
+[robot]
+base_xyz = [0.0, 0.0, 0.0]
+[speed]
+d_min = 0.005
+d_max = 0.05
+s_const = 1.0
+[[obstacles]]
+name = "block"
+kind = "box"
+size = [0.2, 0.2, 0.2]
+xyz = [0.5, 0.5, 0.5]
+"#;
+
+#[test]
+fn speed_reports_distance_and_speed_per_pose() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write(dir.path(), "scene.toml", SCENE);
+    let poses = write(
+        dir.path(),
+        "poses.json",
+        "[[0.5, 0.5, 0.5, 0, 0, 0], [0.9, 0.5, 0.5, 0, 0, 0], [0.5, 0.5, 0.72, 0, 0, 0]]",
+    );
+    let out =
+        ok_json(&["speed", "--scene", &scene, "--object", "004_sugar_box", "--poses", &poses]);
+    let results = out["results"].as_array().unwrap();
+    assert_eq!(results.len(), 3);
+    assert_eq!(results[0]["valid"], false);
+    assert!(results[0]["distance"].as_f64().unwrap() < 0.0);
+    // The sugar box's half depth along x is about 0.024: 0.9 - 0.6 - 0.024 = 0.276.
+    let d1 = results[1]["distance"].as_f64().unwrap();
+    assert!((d1 - 0.276).abs() < 0.005, "{d1}");
+    assert_eq!(results[1]["speed"].as_f64().unwrap(), 1.0);
+    let s2 = results[2]["speed"].as_f64().unwrap();
+    assert!(s2 > 0.1 && s2 < 1.0, "near the block the speed is between the bounds: {s2}");
+}
+
+#[test]
+fn nan_in_a_pose_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let poses =
+        write(dir.path(), "poses.json", r#"[[0.5, 0, 0.1, 0, 0, 0], [0.5, 0, 0.1, "NaN", 0, 0]]"#);
+    check_error(
+        &["speed", "--scene", "tabletop", "--object", "004_sugar_box", "--poses", &poses],
+        &["poses.json", "pose 1", "roll", "NaN"],
+    );
+    let literal = write(dir.path(), "literal.json", "[[0.5, 0, 0.1, NaN, 0, 0]]");
+    check_error(
+        &["speed", "--scene", "tabletop", "--object", "004_sugar_box", "--poses", &literal],
+        &["literal.json", "not valid JSON"],
+    );
+    let short = write(dir.path(), "short.json", "[[0.5, 0, 0.1]]");
+    check_error(
+        &["speed", "--scene", "tabletop", "--object", "004_sugar_box", "--poses", &short],
+        &["short.json", "pose 0"],
+    );
+}
+
+#[test]
+fn broken_scenes_name_file_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let unknown = write(dir.path(), "unknown.toml", &SCENE.replace("d_min", "dmin"));
+    check_error(&["scene", "show", "--scene", &unknown], &["unknown.toml", "dmin"]);
+    let negative = write(
+        dir.path(),
+        "negative.toml",
+        &SCENE.replace("size = [0.2, 0.2, 0.2]", "size = [0.2, -0.3, 0.2]"),
+    );
+    check_error(
+        &["scene", "show", "--scene", &negative],
+        &["negative.toml", "obstacles[0].size[1]", "-0.3"],
+    );
+    let mesh = write(
+        dir.path(),
+        "mesh.toml",
+        &SCENE.replace(
+            "kind = \"box\"\nsize = [0.2, 0.2, 0.2]",
+            "kind = \"mesh\"\npath = \"missing.stl\"",
+        ),
+    );
+    check_error(
+        &["scene", "show", "--scene", &mesh],
+        &["mesh.toml", "obstacles[0].path", "missing.stl"],
+    );
+    check_error(&["scene", "show", "--scene", "kitchen"], &["unknown scene `kitchen`", "tabletop"]);
+}
+
+#[test]
+fn broken_objects_name_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let empty = write(dir.path(), "empty.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+    let poses = write(dir.path(), "poses.json", "[[0.5, 0, 0.1, 0, 0, 0]]");
+    check_error(
+        &["speed", "--scene", "tabletop", "--object", &empty, "--poses", &poses],
+        &["empty.obj", "no triangles"],
+    );
+    let missing = dir.path().join("nowhere.stl");
+    check_error(
+        &["speed", "--scene", "tabletop", "--object", missing.to_str().unwrap(), "--poses", &poses],
+        &["nowhere.stl", "not found"],
+    );
+    check_error(
+        &["speed", "--scene", "tabletop", "--object", "999_teapot", "--poses", &poses],
+        &["unknown object `999_teapot`", "004_sugar_box"],
+    );
+}
+
+#[test]
+fn scene_show_lists_every_obstacle() {
+    for name in ["tabletop", "u_tunnel", "cabinet"] {
+        let out = ok_json(&["scene", "show", "--scene", name]);
+        assert_eq!(out["name"], name);
+        let obstacles = out["obstacles"].as_array().unwrap();
+        assert!(!obstacles.is_empty());
+        for o in obstacles {
+            assert!(o["kind"].is_string() && o["pose"]["xyz"].is_array(), "{o}");
+        }
+        assert_eq!(out["workspace"]["min"].as_array().unwrap().len(), 3);
+        assert!(out["speed"]["d_max"].as_f64().unwrap() > 0.0);
+    }
+    let tabletop = ok_json(&["scene", "show", "--scene", "tabletop"]);
+    let block = tabletop["obstacles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|o| o["name"] == "center_block")
+        .unwrap();
+    assert_eq!(block["kind"], "box");
+    assert_eq!(block["size"], serde_json::json!([0.2, 0.2, 0.3]));
+}
+
+#[test]
+fn gen_data_writes_a_readable_dataset() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("data.safetensors");
+    let out = ok_json(&[
+        "gen-data",
+        "--scene",
+        "tabletop",
+        "--objects",
+        "004_sugar_box,025_mug",
+        "--tuples",
+        "300",
+        "--seed",
+        "3",
+        "--out",
+        out_path.to_str().unwrap(),
+    ]);
+    assert_eq!(out["tuples"], 600);
+    let data = pomnetf_geometry::dataset::read(&out_path).unwrap();
+    assert_eq!(data.len(), 600);
+    assert_eq!(data.header.objects.len(), 2);
+    assert_eq!(data.header.config.seed, 3);
+    check_error(
+        &[
+            "gen-data",
+            "--scene",
+            "tabletop",
+            "--objects",
+            "seen",
+            "--tuples",
+            "0",
+            "--out",
+            out_path.to_str().unwrap(),
+        ],
+        &["--tuples"],
+    );
+}
+
+#[test]
+fn render_scene_writes_a_png_and_an_svg() {
+    let dir = tempfile::tempdir().unwrap();
+    let poses = write(
+        dir.path(),
+        "poses.json",
+        "[[0.35, 0.15, 0.1, 0, 0, 0], [0.5, 0.15, 0.4, 0, 1.57, 0]]",
+    );
+    for ext in ["png", "svg"] {
+        let out_path = dir.path().join(format!("scene.{ext}"));
+        ok_json(&[
+            "render",
+            "scene",
+            "--scene",
+            "tabletop",
+            "--object",
+            "025_mug",
+            "--poses",
+            &poses,
+            "--out",
+            out_path.to_str().unwrap(),
+        ]);
+        let bytes = std::fs::read(&out_path).unwrap();
+        if ext == "png" {
+            assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+        } else {
+            assert!(String::from_utf8_lossy(&bytes).contains("<svg"));
+        }
+    }
+}
