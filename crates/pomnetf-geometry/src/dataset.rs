@@ -52,6 +52,8 @@ pub struct DatasetHeader {
     pub scene: String,
     /// Where the scene came from.
     pub scene_source: String,
+    /// [`Scene::digest`] of the scene.
+    pub scene_digest: String,
     /// Objects in index order.
     pub objects: Vec<ObjectEntry>,
     /// S* constants used: d_min, d_max (meters), s_const.
@@ -81,6 +83,8 @@ pub struct ObjectEntry {
     pub name: String,
     /// Where it came from.
     pub source: String,
+    /// [`Object::digest`] of its geometry.
+    pub digest: String,
 }
 
 /// A generated dataset in memory: column vectors of equal length, plus one point cloud per
@@ -166,6 +170,7 @@ pub fn generate(
             schema: 1,
             scene: scene.name.clone(),
             scene_source: scene.source.display().to_string(),
+            scene_digest: scene.digest(),
             objects: objects
                 .iter()
                 .enumerate()
@@ -173,6 +178,7 @@ pub fn generate(
                     index: i as u32,
                     name: o.name.clone(),
                     source: o.source.display().to_string(),
+                    digest: o.digest(),
                 })
                 .collect(),
             d_min: scene.speed.d_min,
@@ -274,8 +280,18 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
     tmp.write_all(bytes)?;
+    // The temporary file is private (0600); the result is an ordinary data file.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file().set_permissions(std::fs::Permissions::from_mode(0o644))?;
+    }
     tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
+    // Sync the folder too, so that the rename itself survives a crash.
+    if let Ok(folder) = std::fs::File::open(dir) {
+        let _ = folder.sync_all();
+    }
     Ok(())
 }
 

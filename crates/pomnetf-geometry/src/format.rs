@@ -529,3 +529,13 @@ pub(crate) fn compound_aabb(parts: &[(Isometry3<Real>, SharedShape)]) -> Aabb {
     }
     res
 }
+
+/// FNV-1a 64 of `bytes` as 16 hex digits: a stable digest for cache keys (not cryptographic).
+pub(crate) fn digest_hex(bytes: &[u8]) -> String {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        hash ^= u64::from(*b);
+        hash = hash.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{hash:016x}")
+}

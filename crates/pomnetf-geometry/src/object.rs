@@ -265,6 +265,19 @@ impl Object {
         &self.cloud
     }
 
+    /// A digest of the object's geometry (its parts' poses and extents, its surface and its
+    /// cloud), as 16 hex digits, for cache keys.
+    pub fn digest(&self) -> String {
+        let mut text = format!("{}|{:?}|{}|", self.name, self.aabb, self.surface.indices.len());
+        for (iso, shape) in &self.parts {
+            text.push_str(&format!("{iso:?}:{:?};", shape.compute_local_aabb()));
+        }
+        for p in self.surface.vertices.iter().chain(&self.cloud) {
+            text.push_str(&format!("{:?}", p.coords.as_slice()));
+        }
+        crate::format::digest_hex(text.as_bytes())
+    }
+
     /// `n` points on the surface by farthest point sampling of area-weighted samples; the
     /// sampling is seeded, so the same object always gives the same points.
     pub fn sample_cloud(&self, n: usize) -> Vec<Point3<Real>> {

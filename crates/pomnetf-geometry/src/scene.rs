@@ -197,6 +197,25 @@ impl Scene {
         &self.bvh
     }
 
+    /// A digest of everything that determines queries against the scene (bounds, base, speed
+    /// constants, supports, obstacles with their kinds, dimensions and poses), as 16 hex digits.
+    /// Caches compare it to tell a stale artefact.
+    pub fn digest(&self) -> String {
+        let mut text = format!(
+            "{}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            self.name,
+            self.workspace.mins,
+            self.workspace.maxs,
+            self.world_from_base,
+            self.speed,
+            self.supports
+        );
+        for o in &self.obstacles {
+            text.push_str(&format!("|{}:{:?}:{:?}", o.name, o.kind, o.world_from_obstacle));
+        }
+        crate::format::digest_hex(text.as_bytes())
+    }
+
     /// True when the object frame's origin of `pose` lies inside the workspace bounds.
     pub fn in_workspace(&self, pose: &Pose) -> bool {
         self.workspace.contains_local_point(&Point3::new(pose.x, pose.y, pose.z))

@@ -41,6 +41,9 @@ enum Command {
         /// A JSON file holding a list of [x, y, z, roll, pitch, yaw] (meters, radians).
         #[arg(long)]
         poses: PathBuf,
+        /// Collision geometry of mesh objects.
+        #[arg(long, value_enum, default_value_t = Collision::Hull)]
+        collision: Collision,
     },
     /// Generates a training dataset (safetensors) of start/goal pairs with their speeds.
     GenData {
@@ -62,6 +65,9 @@ enum Command {
         /// The output file (.safetensors).
         #[arg(long)]
         out: PathBuf,
+        /// Collision geometry of mesh objects.
+        #[arg(long, value_enum, default_value_t = Collision::Hull)]
+        collision: Collision,
     },
     /// Scene inspection.
     Scene {
@@ -73,6 +79,17 @@ enum Command {
         #[command(subcommand)]
         command: RenderCommand,
     },
+}
+
+/// How a mesh file becomes collision geometry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Collision {
+    /// One convex hull (fast; fills concavities).
+    Hull,
+    /// The convex pieces in `convex/<file name>` beside the mesh (as in ../shared/assets/ycb).
+    Pieces,
+    /// A V-HACD decomposition computed on load (slow).
+    Vhacd,
 }
 
 #[derive(Debug, Subcommand)]
@@ -101,6 +118,9 @@ enum RenderCommand {
         /// The picture: .png or .svg.
         #[arg(long)]
         out: PathBuf,
+        /// Collision geometry of mesh objects (what is drawn).
+        #[arg(long, value_enum, default_value_t = Collision::Hull)]
+        collision: Collision,
     },
 }
 
@@ -120,16 +140,20 @@ fn main() -> ExitCode {
 
 fn run(command: Command) -> anyhow::Result<Value> {
     match command {
-        Command::Speed { scene, object, poses } => speed(&scene, &object, &poses),
-        Command::GenData { scene, objects, tuples, seed, sampler, out } => {
-            gen_data(&scene, &objects, tuples, seed, sampler.as_deref(), &out)
+        Command::Speed { scene, object, poses, collision } => {
+            speed(&scene, &object, &poses, collision)
+        }
+        Command::GenData { scene, objects, tuples, seed, sampler, out, collision } => {
+            gen_data(&scene, &objects, tuples, seed, sampler.as_deref(), &out, collision)
         }
         Command::Scene { command: SceneCommand::Show { scene } } => {
             Ok(report::scene_json(&load_scene(&scene)?))
         }
-        Command::Render { command: RenderCommand::Scene { scene, object, poses, out } } => {
+        Command::Render {
+            command: RenderCommand::Scene { scene, object, poses, out, collision },
+        } => {
             let scene = load_scene(&scene)?;
-            let placed_object = object.as_deref().map(load_object).transpose()?;
+            let placed_object = object.as_deref().map(|o| load_object(o, collision)).transpose()?;
             let pose_list = poses.as_deref().map(read_poses).transpose()?.unwrap_or_default();
             let placed: Vec<render::Placed<'_>> = placed_object
                 .iter()
@@ -147,8 +171,33 @@ fn load_scene(name_or_path: &str) -> anyhow::Result<Scene> {
     Ok(Scene::resolve(name_or_path)?)
 }
 
-fn load_object(name_or_path: &str) -> anyhow::Result<Object> {
-    Ok(Object::resolve(name_or_path)?)
+/// A built-in object name, or a mesh file with the chosen collision geometry.
+fn load_object(name_or_path: &str, collision: Collision) -> anyhow::Result<Object> {
+    let path = Path::new(name_or_path);
+    if collision == Collision::Hull || path.extension().is_none() {
+        return Ok(Object::resolve(name_or_path)?);
+    }
+    Ok(Object::from_mesh_file(path, &collision_model(path, collision)?)?)
+}
+
+fn collision_model(mesh: &Path, collision: Collision) -> anyhow::Result<CollisionModel> {
+    Ok(match collision {
+        Collision::Hull => CollisionModel::ConvexHull,
+        Collision::Vhacd => CollisionModel::Vhacd,
+        Collision::Pieces => {
+            let file_name =
+                mesh.file_name().with_context(|| format!("{}: not a file", mesh.display()))?;
+            let pieces = mesh.parent().unwrap_or(Path::new(".")).join("convex").join(file_name);
+            if !pieces.exists() {
+                bail!(
+                    "{}: --collision pieces needs the convex pieces in {}, which does not exist",
+                    mesh.display(),
+                    pieces.display()
+                );
+            }
+            CollisionModel::ConvexPieces(pieces)
+        }
+    })
 }
 
 /// Reads a JSON list of poses. Coordinates are numbers; the strings "NaN", "inf" and "-inf" are
@@ -186,9 +235,14 @@ fn read_poses(path: &Path) -> anyhow::Result<Vec<Pose>> {
     Ok(res.into_iter().map(Pose::wrapped).collect())
 }
 
-fn speed(scene: &str, object: &str, poses_path: &Path) -> anyhow::Result<Value> {
+fn speed(
+    scene: &str,
+    object: &str,
+    poses_path: &Path,
+    collision: Collision,
+) -> anyhow::Result<Value> {
     let scene = load_scene(scene)?;
-    let object = load_object(object)?;
+    let object = load_object(object, collision)?;
     let poses = read_poses(poses_path)?;
     let mut out = vec![SpeedSample::default(); poses.len()];
     let mut scratch = Vec::new();
@@ -216,7 +270,7 @@ fn speed(scene: &str, object: &str, poses_path: &Path) -> anyhow::Result<Value> 
 }
 
 /// The objects named by `--objects`: a split, a comma-separated list, a mesh folder or file.
-fn load_objects(spec: &str) -> anyhow::Result<Vec<Object>> {
+fn load_objects(spec: &str, collision: Collision) -> anyhow::Result<Vec<Object>> {
     let res = match spec {
         "all" => builtin_objects(None)?,
         "seen" => builtin_objects(Some(Split::Seen))?,
@@ -235,12 +289,16 @@ fn load_objects(spec: &str) -> anyhow::Result<Vec<Object>> {
             if files.is_empty() {
                 bail!("{spec}: the folder holds no .obj or .stl mesh");
             }
-            files
-                .iter()
-                .map(|f| Object::from_mesh_file(f, &CollisionModel::ConvexHull))
-                .collect::<Result<_, _>>()?
+            let mut res = Vec::with_capacity(files.len());
+            for f in &files {
+                res.push(Object::from_mesh_file(f, &collision_model(f, collision)?)?);
+            }
+            res
         }
-        _ => spec.split(',').map(|name| load_object(name.trim())).collect::<anyhow::Result<_>>()?,
+        _ => spec
+            .split(',')
+            .map(|name| load_object(name.trim(), collision))
+            .collect::<anyhow::Result<_>>()?,
     };
     if res.is_empty() {
         bail!("--objects {spec}: no objects selected");
@@ -255,12 +313,13 @@ fn gen_data(
     seed: u64,
     sampler: Option<&Path>,
     out: &Path,
+    collision: Collision,
 ) -> anyhow::Result<Value> {
     if tuples == 0 {
         bail!("--tuples must be at least 1");
     }
     let scene = load_scene(scene)?;
-    let objects = load_objects(objects)?;
+    let objects = load_objects(objects, collision)?;
     let sampler = match sampler {
         Some(path) => {
             let text =

@@ -242,3 +242,61 @@ fn render_scene_writes_a_png_and_an_svg() {
         }
     }
 }
+
+#[test]
+fn mesh_collision_models() {
+    // Needs ../shared (the YCB meshes and their convex pieces); skips loudly without it.
+    let ycb = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/ycb");
+    if !ycb.join("025_mug.obj").exists() {
+        eprintln!("SKIPPED: {} not found; this test needs ../shared", ycb.display());
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    // Inside the mug's opening: the hull fills it, the convex pieces leave it free.
+    let poses = write(dir.path(), "poses.json", "[[0.5, 0.0, 0.3, 0, 0, 0]]");
+    let scene = write(
+        dir.path(),
+        "pin.toml",
+        &SCENE.replace(
+            "size = [0.2, 0.2, 0.2]\nxyz = [0.5, 0.5, 0.5]",
+            "size = [0.01, 0.01, 0.01]\nxyz = [0.5, 0.0, 0.33]",
+        ),
+    );
+    let mug = ycb.join("025_mug.obj");
+    let mug = mug.to_str().unwrap();
+    let run = |collision: &str| {
+        let out = ok_json(&[
+            "speed",
+            "--scene",
+            &scene,
+            "--object",
+            mug,
+            "--poses",
+            &poses,
+            "--collision",
+            collision,
+        ]);
+        out["results"][0]["distance"].as_f64().unwrap()
+    };
+    let (hull, pieces) = (run("hull"), run("pieces"));
+    assert!(hull < 0.0 && pieces > 0.0, "hull {hull}, pieces {pieces}");
+    let lonely = write(
+        dir.path(),
+        "lonely.obj",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n",
+    );
+    check_error(
+        &[
+            "speed",
+            "--scene",
+            &scene,
+            "--object",
+            &lonely,
+            "--poses",
+            &poses,
+            "--collision",
+            "pieces",
+        ],
+        &["lonely.obj", "convex"],
+    );
+}
