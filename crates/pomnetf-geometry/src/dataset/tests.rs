@@ -55,3 +55,17 @@ fn foreign_files_are_refused() {
     let err = read(&path).unwrap_err().to_string();
     assert!(err.contains("not a pomnetf dataset"), "{err}");
 }
+
+#[cfg(feature = "parallel")]
+#[test]
+fn same_bytes_whatever_the_thread_count() {
+    let pool = |n| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
+    let one = pool(1).install(|| small(9));
+    let three = pool(3).install(|| small(9));
+    assert_eq!(one, three);
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a.safetensors"), dir.path().join("b.safetensors"));
+    write(&a, &one).unwrap();
+    write(&b, &three).unwrap();
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+}
