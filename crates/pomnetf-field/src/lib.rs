@@ -1,8 +1,18 @@
-//! `pomnetf-field`: the neural time field T(p_s, p_g) of Eq. 10.
+//! `pomnetf-field`: the neural time field T(p_s, p_g) of POM-NeTF (Eq. 10) in candle.
 //!
-//! It will hold the candle model (random Fourier features, pose encoder, symmetric max/min
-//! operator, PointNet++ shape encoder, ResNet-style generator), the three losses (POM-NeTF's
-//! isotropic speed loss with Dirichlet energy, NTFields, P-NTFields with viscosity), the trainer
-//! with atomic checkpoints, and an allocation-free f32 evaluator implementing
-//! `pomnetf_geometry::TimeField` (SPEC.md §5).
-//! This crate is empty until the field issue lands.
+//! - [`model::TimeFieldNet`]: the network; its `forward` gives T and both input gradients as
+//!   differentiable tensors.
+//! - [`loss`]: Eq. 12 (isotropic speed loss) and the Dirichlet energy of Eq. 14.
+//! - [`convert`]: the one place where f64 geometry becomes tensors.
+//! - [`config::ModelConfig`]: the architecture, from TOML.
+//!
+//! Still to come with the field issue: the trainer, checkpoints, the P-NTFields Laplacian, and
+//! the allocation-free evaluator implementing `pomnetf_geometry::TimeField`.
+#![warn(missing_docs)]
+
+pub mod config;
+pub mod convert;
+pub mod loss;
+pub mod mlp;
+pub mod model;
+pub mod pointnet;

@@ -1,0 +1,154 @@
+//! Residual MLPs with an explicit reverse pass for input gradients.
+//!
+//! The loss of the field is built from dT/dp, so its weight gradients need the derivative of an
+//! input gradient. Candle's `backward()` detaches the gradients it returns, so a loss built from
+//! them gets wrong weight gradients (SPEC.md §5). Here the input gradient is written as ordinary
+//! tensor ops (the reverse pass of each layer by hand), and one ordinary `backward()` of the loss
+//! then differentiates through it correctly.
+
+use candle_core::{Result, Tensor};
+use candle_nn::{Linear, Module, VarBuilder};
+
+/// Softplus(beta) and its derivative, the activation of the pose encoder and the generator.
+#[derive(Debug, Clone, Copy)]
+pub struct Softplus {
+    /// Sharpness.
+    pub beta: f64,
+}
+
+impl Softplus {
+    /// `log(1 + exp(beta z)) / beta`, computed stably as `(relu(bz) + log(1 + exp(-|bz|))) / b`.
+    pub fn forward(&self, z: &Tensor) -> Result<Tensor> {
+        let bz = z.affine(self.beta, 0.0)?;
+        let tail = bz.abs()?.neg()?.exp()?.affine(1.0, 1.0)?.log()?;
+        (bz.relu()? + tail)?.affine(1.0 / self.beta, 0.0)
+    }
+
+    /// The derivative `sigmoid(beta z)`.
+    pub fn derivative(&self, z: &Tensor) -> Result<Tensor> {
+        candle_nn::ops::sigmoid(&z.affine(self.beta, 0.0)?)
+    }
+}
+
+/// What the forward pass keeps for the reverse pass: each layer's pre-activation.
+#[derive(Debug)]
+pub struct MlpCache {
+    pre: Vec<Tensor>,
+}
+
+/// `h0 = act(L_in x)`, then blocks `h <- h + act(L2 act(L1 h))`, then an optional linear output.
+/// Input `(batch, in_dim)`, output `(batch, width)` or `(batch, out_dim)`.
+#[derive(Debug, Clone)]
+pub struct ResMlp {
+    input: Linear,
+    blocks: Vec<(Linear, Linear)>,
+    output: Option<Linear>,
+    act: Softplus,
+}
+
+fn forward_linear(layer: &Linear, x: &Tensor) -> Result<Tensor> {
+    layer.forward(x)
+}
+
+/// `g_out (batch, out) -> g_in (batch, in)` through `y = x W^T + b`.
+fn reverse_linear(layer: &Linear, g: &Tensor) -> Result<Tensor> {
+    g.matmul(layer.weight())
+}
+
+impl ResMlp {
+    /// A residual MLP; names under `vb`: `in`, `block{i}.a`, `block{i}.b`, `out`.
+    pub fn new(
+        in_dim: usize,
+        width: usize,
+        n_blocks: usize,
+        out_dim: Option<usize>,
+        act: Softplus,
+        vb: VarBuilder<'_>,
+    ) -> Result<ResMlp> {
+        let input = candle_nn::linear(in_dim, width, vb.pp("in"))?;
+        let blocks = (0..n_blocks)
+            .map(|i| {
+                let b = vb.pp(format!("block{i}"));
+                Ok((
+                    candle_nn::linear(width, width, b.pp("a"))?,
+                    candle_nn::linear(width, width, b.pp("b"))?,
+                ))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let output = out_dim.map(|d| candle_nn::linear(width, d, vb.pp("out"))).transpose()?;
+        Ok(ResMlp { input, blocks, output, act })
+    }
+
+    /// The forward pass, keeping what the reverse pass needs.
+    pub fn forward_cached(&self, x: &Tensor) -> Result<(Tensor, MlpCache)> {
+        let mut pre = Vec::with_capacity(1 + 2 * self.blocks.len());
+        let z = forward_linear(&self.input, x)?;
+        let mut h = self.act.forward(&z)?;
+        pre.push(z);
+        for (a, b) in &self.blocks {
+            let za = forward_linear(a, &h)?;
+            let ha = self.act.forward(&za)?;
+            let zb = forward_linear(b, &ha)?;
+            h = (h + self.act.forward(&zb)?)?;
+            pre.push(za);
+            pre.push(zb);
+        }
+        if let Some(out) = &self.output {
+            h = forward_linear(out, &h)?;
+        }
+        Ok((h, MlpCache { pre }))
+    }
+
+    /// The forward pass alone.
+    pub fn forward(&self, x: &Tensor) -> Result<Tensor> {
+        Ok(self.forward_cached(x)?.0)
+    }
+
+    /// The gradient of `sum(g_out * y)` with respect to the input `x`, as differentiable tensor
+    /// ops: `g_out (batch, out) -> (batch, in_dim)`.
+    pub fn input_gradient(&self, cache: &MlpCache, g_out: &Tensor) -> Result<Tensor> {
+        let mut g = match &self.output {
+            Some(out) => reverse_linear(out, g_out)?,
+            None => g_out.clone(),
+        };
+        for (i, (a, b)) in self.blocks.iter().enumerate().rev() {
+            let za = &cache.pre[1 + 2 * i];
+            let zb = &cache.pre[2 + 2 * i];
+            let g_zb = (&g * self.act.derivative(zb)?)?;
+            let g_ha = reverse_linear(b, &g_zb)?;
+            let g_za = (g_ha * self.act.derivative(za)?)?;
+            g = (g + reverse_linear(a, &g_za)?)?;
+        }
+        let g_z = (g * self.act.derivative(&cache.pre[0])?)?;
+        reverse_linear(&self.input, &g_z)
+    }
+}
+
+/// A plain ReLU MLP for the shape encoder (no input gradients needed there).
+/// Input `(rows, dims[0])`, output `(rows, dims.last())`; ReLU after every layer.
+#[derive(Debug, Clone)]
+pub struct ReluMlp {
+    layers: Vec<Linear>,
+}
+
+impl ReluMlp {
+    /// Layers `l0`, `l1`, ... under `vb`.
+    pub fn new(dims: &[usize], vb: VarBuilder<'_>) -> Result<ReluMlp> {
+        let layers = dims
+            .windows(2)
+            .enumerate()
+            .map(|(i, w)| candle_nn::linear(w[0], w[1], vb.pp(format!("l{i}"))))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(ReluMlp { layers })
+    }
+}
+
+impl Module for ReluMlp {
+    fn forward(&self, x: &Tensor) -> Result<Tensor> {
+        let mut h = x.clone();
+        for layer in &self.layers {
+            h = layer.forward(&h)?.relu()?;
+        }
+        Ok(h)
+    }
+}
