@@ -6,13 +6,21 @@
 //! - [`convert`]: the one place where f64 geometry becomes tensors.
 //! - [`config::ModelConfig`]: the architecture, from TOML.
 //!
-//! Still to come with the field issue: the trainer, checkpoints, the P-NTFields Laplacian, and
-//! the allocation-free evaluator implementing `pomnetf_geometry::TimeField`.
+//! - [`train::train`]: AdamW training with the progressive schedule, rollback guard,
+//!   validation, atomic checkpoints ([`checkpoint`]) and resume.
+//!
+//! Still to come with the field issue: the P-NTFields Laplacian and the allocation-free
+//! evaluator implementing `pomnetf_geometry::TimeField`.
 #![warn(missing_docs)]
 
+pub mod checkpoint;
 pub mod config;
 pub mod convert;
+pub mod error;
 pub mod loss;
 pub mod mlp;
 pub mod model;
 pub mod pointnet;
+pub mod train;
+
+pub use error::{Error, Result};

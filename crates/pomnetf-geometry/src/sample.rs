@@ -31,6 +31,9 @@ pub struct PairSamplerConfig {
     /// Draws per sample before a rejection sampler gives up and takes a uniform pose.
     /// Default: 1000.
     pub max_attempts: usize,
+    /// Every pose keeps the identity orientation (a translation-only problem). Default: false.
+    #[serde(default)]
+    pub translation_only: bool,
 }
 
 impl Default for PairSamplerConfig {
@@ -41,6 +44,7 @@ impl Default for PairSamplerConfig {
             goal_max_translation: 0.3,
             goal_max_rotation: std::f64::consts::PI,
             max_attempts: 1000,
+            translation_only: false,
         }
     }
 }
@@ -103,10 +107,21 @@ pub fn sample_pair(
     let start = if rng.random::<Real>() < cfg.near_fraction {
         near_obstacle_pose(scene, object, cfg, rng)
     } else {
-        uniform_pose(&scene.workspace, rng)
+        sampler_pose(scene, cfg, rng)
     };
     let goal = goal_near(scene, &start, cfg, rng);
     (start, goal)
+}
+
+/// A uniform pose, or a uniform position with the identity orientation when translation-only.
+fn sampler_pose(scene: &Scene, cfg: &PairSamplerConfig, rng: &mut impl Rng) -> Pose {
+    if cfg.translation_only {
+        let b = &scene.workspace;
+        let p = Vector3::from_fn(|i, _| rng.random_range(b.mins[i]..=b.maxs[i]));
+        Pose::new(p.x, p.y, p.z, 0.0, 0.0, 0.0)
+    } else {
+        uniform_pose(&scene.workspace, rng)
+    }
 }
 
 fn near_obstacle_pose(
@@ -115,12 +130,12 @@ fn near_obstacle_pose(
     cfg: &PairSamplerConfig,
     rng: &mut impl Rng,
 ) -> Pose {
-    let mut pose = uniform_pose(&scene.workspace, rng);
+    let mut pose = sampler_pose(scene, cfg, rng);
     for _ in 0..cfg.max_attempts {
         if distance(scene, object, &pose).abs() <= cfg.near_band {
             return pose;
         }
-        pose = uniform_pose(&scene.workspace, rng);
+        pose = sampler_pose(scene, cfg, rng);
     }
     pose
 }
@@ -134,12 +149,15 @@ fn goal_near(scene: &Scene, start: &Pose, cfg: &PairSamplerConfig, rng: &mut imp
         if !scene.workspace.contains_local_point(&position.into()) {
             continue;
         }
+        if cfg.translation_only {
+            return Pose::new(position.x, position.y, position.z, 0.0, 0.0, 0.0);
+        }
         let axis = nalgebra::Unit::new_normalize(uniform_direction(rng));
         let angle = rng.random::<Real>() * cfg.goal_max_rotation;
         let rotation = UnitQuaternion::from_axis_angle(&axis, angle) * start_rotation;
         return Pose::from_parts(position, &rotation.to_rotation_matrix());
     }
-    uniform_pose(&scene.workspace, rng)
+    sampler_pose(scene, cfg, rng)
 }
 
 #[cfg(test)]
