@@ -1,0 +1,8 @@
+//! Criterion benchmarks of the field's hot paths (STYLE.md §7).
+
+use criterion::{criterion_group, criterion_main};
+
+mod benchmarks;
+
+criterion_group!(benches, benchmarks::train_step::train_step);
+criterion_main!(benches);
