@@ -4,5 +4,5 @@ use criterion::{criterion_group, criterion_main};
 
 mod benchmarks;
 
-criterion_group!(benches, benchmarks::train_step::train_step);
+criterion_group!(benches, benchmarks::train_step::train_step, benchmarks::eval::eval);
 criterion_main!(benches);

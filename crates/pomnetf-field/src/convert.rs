@@ -48,20 +48,14 @@ impl PairBatch {
     ) -> Result<PairBatch> {
         let n = starts.len();
         assert!(goals.len() == n && object_index.len() == n, "one goal and object per start");
-        let w2 = metric.rot_weight * metric.rot_weight;
         let mut distance = Vec::with_capacity(n);
         let mut grad_goal = Vec::with_capacity(n * POSE_DIM);
         let mut grad_start = Vec::with_capacity(n * POSE_DIM);
         for (s, g) in starts.iter().zip(goals) {
-            let d = metric.distance(s, g);
-            let d_eps = (d * d + DISTANCE_EPS * DISTANCE_EPS).sqrt();
-            distance.push(d_eps);
-            let delta = s.delta(g);
-            for (i, di) in delta.iter().enumerate() {
-                let weight = if i < 3 { 1.0 } else { w2 };
-                grad_goal.push(weight * di / d_eps);
-                grad_start.push(-weight * di / d_eps);
-            }
+            let (d, d_start, d_goal) = distance_and_gradients(s, g, metric);
+            distance.push(d);
+            grad_start.extend(d_start);
+            grad_goal.extend(d_goal);
         }
         let poses = |v: &[Pose]| -> Result<Tensor> {
             let flat: Vec<f64> = v.iter().flat_map(|p| p.to_array()).collect();
@@ -101,6 +95,21 @@ impl PairBatch {
         };
         Ok((batch, targets))
     }
+}
+
+/// D(p_s, p_g) (kept above [`DISTANCE_EPS`]) and its gradients dD/dp_s, dD/dp_g.
+pub fn distance_and_gradients(
+    start: &Pose,
+    goal: &Pose,
+    metric: &PoseMetric,
+) -> (f64, [f64; POSE_DIM], [f64; POSE_DIM]) {
+    let w2 = metric.rot_weight * metric.rot_weight;
+    let d = metric.distance(start, goal);
+    let d_eps = (d * d + DISTANCE_EPS * DISTANCE_EPS).sqrt();
+    let delta = start.delta(goal);
+    let grad_goal: [f64; POSE_DIM] =
+        std::array::from_fn(|i| if i < 3 { 1.0 } else { w2 } * delta[i] / d_eps);
+    (d_eps, grad_goal.map(|v| -v), grad_goal)
 }
 
 /// A tensor `(rows, cols)` of f32/f64 back to f64 rows.

@@ -17,6 +17,7 @@ pub mod checkpoint;
 pub mod config;
 pub mod convert;
 pub mod error;
+pub mod eval;
 pub mod loss;
 pub mod mlp;
 pub mod model;

@@ -1,1 +1,2 @@
+pub(crate) mod eval;
 pub(crate) mod train_step;
