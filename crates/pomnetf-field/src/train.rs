@@ -22,6 +22,9 @@ use crate::loss;
 use crate::model::{FOURIER_B, PoseNormalization, TimeFieldNet};
 use crate::pointnet::ShapeInput;
 
+/// The rollback guard halves the learning rate at most down to this share of the schedule's.
+const MIN_LR_SCALE: f64 = 0.125;
+
 /// The loss a field is trained with.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -65,9 +68,10 @@ pub struct TrainConfig {
     pub validation_fraction: f64,
     /// Steps between checkpoints (and validations). Default: 500.
     pub checkpoint_every: usize,
-    /// Rollback guard: the mean loss over `guard_window` steps may grow at most by this factor
-    /// over the previous window, or the previous state is restored and the learning rate halved.
-    /// Default: 1.2 (P-NTFields).
+    /// Rollback guard: once alpha has reached 1, the mean loss over `guard_window` steps may
+    /// grow at most by this factor over the previous window, or the previous state is restored
+    /// and the learning rate halved (down to 1/8 of the schedule's). Non-finite losses always
+    /// roll back. Default: 1.2 (P-NTFields).
     pub rollback_factor: f64,
     /// Steps per rollback window. Default: 100.
     pub guard_window: usize,
@@ -277,7 +281,7 @@ pub fn train(
         let value = loss.to_dtype(DType::F64)?.to_scalar::<f64>()?;
         if !value.is_finite() {
             restore(&params, &snapshot)?;
-            lr_scale *= 0.5;
+            lr_scale = (lr_scale * 0.5).max(MIN_LR_SCALE);
             rollbacks += 1;
             continue;
         }
@@ -288,13 +292,16 @@ pub fn train(
         window_n += 1;
         if window_n == cfg.guard_window {
             let mean = window_sum / window_n as f64;
-            if mean > cfg.rollback_factor * last_window {
+            // While alpha rises the targets sharpen and the loss rises with them by design:
+            // the guard compares windows only once alpha is fixed.
+            let ramping = alpha < 1.0;
+            if !ramping && mean > cfg.rollback_factor * last_window {
                 restore(&params, &snapshot)?;
-                lr_scale *= 0.5;
+                lr_scale = (lr_scale * 0.5).max(MIN_LR_SCALE);
                 rollbacks += 1;
             } else {
                 snapshot = snapshot_of(&params)?;
-                last_window = mean;
+                last_window = if ramping { f64::INFINITY } else { mean };
             }
             (window_sum, window_n) = (0.0, 0);
         }

@@ -14,6 +14,8 @@ use pomnetf_geometry::speed::speed_batch;
 use pomnetf_geometry::{AlwaysReachable, CollisionModel, Object, Pose, Scene, SpeedSample};
 use serde_json::{Value, json};
 
+mod field_cmd;
+mod plots;
 mod render;
 mod report;
 
@@ -69,6 +71,41 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Collision::Hull)]
         collision: Collision,
     },
+    /// Trains a time field (generating its dataset in --out, or reusing it).
+    Train {
+        /// A built-in scene or a scene TOML file.
+        #[arg(long)]
+        scene: String,
+        /// `seen`, `unseen`, `all`, comma-separated built-in names, or a folder of meshes.
+        #[arg(long)]
+        objects: String,
+        /// The loss variant (overrides the config's).
+        #[arg(long, value_enum)]
+        variant: Option<VariantArg>,
+        /// A TOML file with `[data]` and `[train]` tables (see docs/formats.md).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Tuples per object (overrides the config's).
+        #[arg(long)]
+        tuples: Option<usize>,
+        /// Dataset seed (overrides the config's).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// The checkpoint folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Continue from the checkpoint in --out.
+        #[arg(long)]
+        resume: bool,
+        /// Collision geometry of mesh objects.
+        #[arg(long, value_enum, default_value_t = Collision::Hull)]
+        collision: Collision,
+    },
+    /// Queries a trained field.
+    Field {
+        #[command(subcommand)]
+        command: FieldCommand,
+    },
     /// Scene inspection.
     Scene {
         #[command(subcommand)]
@@ -90,6 +127,31 @@ enum Collision {
     Pieces,
     /// A V-HACD decomposition computed on load (slow).
     Vhacd,
+}
+
+/// The loss variants of `pomnetf train`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum VariantArg {
+    /// Eq. 12 with Dirichlet energy and the progressive schedule (the paper's method).
+    PomNetf,
+    /// Eq. 12 alone.
+    Ntfields,
+}
+
+#[derive(Debug, Subcommand)]
+enum FieldCommand {
+    /// T, the speeds at both ends and both gradients for pose pairs.
+    Query {
+        /// A checkpoint folder written by `pomnetf train`.
+        #[arg(long)]
+        checkpoint: PathBuf,
+        /// A built-in object name or an .obj/.stl mesh file.
+        #[arg(long)]
+        object: String,
+        /// A JSON list of [[x, y, z, roll, pitch, yaw], [x, y, z, roll, pitch, yaw]] pairs.
+        #[arg(long)]
+        pairs: PathBuf,
+    },
 }
 
 #[derive(Debug, Subcommand)]
@@ -145,6 +207,36 @@ fn run(command: Command) -> anyhow::Result<Value> {
         }
         Command::GenData { scene, objects, tuples, seed, sampler, out, collision } => {
             gen_data(&scene, &objects, tuples, seed, sampler.as_deref(), &out, collision)
+        }
+        Command::Train {
+            scene,
+            objects,
+            variant,
+            config,
+            tuples,
+            seed,
+            out,
+            resume,
+            collision,
+        } => {
+            let scene = load_scene(&scene)?;
+            let objects = load_objects(&objects, collision)?;
+            field_cmd::run_train(&field_cmd::TrainArgs {
+                scene: &scene,
+                objects: &objects,
+                variant: variant.map(|v| match v {
+                    VariantArg::PomNetf => pomnetf_field::train::Variant::PomNetf,
+                    VariantArg::Ntfields => pomnetf_field::train::Variant::Ntfields,
+                }),
+                config: config.as_deref(),
+                tuples,
+                seed,
+                out: &out,
+                resume,
+            })
+        }
+        Command::Field { command: FieldCommand::Query { checkpoint, object, pairs } } => {
+            field_cmd::run_query(&checkpoint, &load_object(&object, Collision::Hull)?, &pairs)
         }
         Command::Scene { command: SceneCommand::Show { scene } } => {
             Ok(report::scene_json(&load_scene(&scene)?))

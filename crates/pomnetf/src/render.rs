@@ -108,7 +108,7 @@ pub(crate) fn render_scene(scene: &Scene, placed: &[Placed<'_>], out: &Path) -> 
 }
 
 /// Registers DejaVu Sans (regular and bold) as [`FONT`] with plotters, once per process.
-fn register_fonts() -> anyhow::Result<()> {
+pub(crate) fn register_fonts() -> anyhow::Result<()> {
     static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
     let registered = REGISTERED.get_or_init(|| {
         let fonts =

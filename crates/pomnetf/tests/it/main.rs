@@ -300,3 +300,90 @@ fn mesh_collision_models() {
         &["lonely.obj", "convex"],
     );
 }
+
+#[test]
+fn train_then_query_a_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = write(
+        dir.path(),
+        "train.toml",
+        "[data]\ntuples_per_object = 200\nseed = 1\n\n[train]\nsteps = 20\nbatch_size = 64\ncheckpoint_every = 10\n\n[train.model]\nencoder_width = 16\ngenerator_width = 32\nfourier_rows = 8\n",
+    );
+    let out_dir = dir.path().join("field");
+    let out = out_dir.to_str().unwrap();
+    let args = [
+        "train",
+        "--scene",
+        "tabletop",
+        "--objects",
+        "004_sugar_box",
+        "--config",
+        &config,
+        "--out",
+        out,
+    ];
+    let report = ok_json(&args);
+    assert_eq!(report["steps"], 20);
+    assert_eq!(report["dataset"]["reused"], false);
+    for file in [
+        "field.safetensors",
+        "field.toml",
+        "loss.csv",
+        "loss.png",
+        "report.json",
+        "data.safetensors",
+    ] {
+        assert!(out_dir.join(file).exists(), "{file} is written");
+    }
+    // A second run with the same inputs reuses the dataset; --resume continues the steps.
+    let again = ok_json(&[&args[..], &["--resume"]].concat());
+    assert_eq!(again["dataset"]["reused"], true);
+    let pairs = write(
+        dir.path(),
+        "pairs.json",
+        "[[[0.3, 0.1, 0.1, 0, 0, 0], [0.7, -0.1, 0.2, 0, 0, 1.0]], [[0.7, -0.1, 0.2, 0, 0, 1.0], [0.3, 0.1, 0.1, 0, 0, 0]]]",
+    );
+    let query = ok_json(&[
+        "field",
+        "query",
+        "--checkpoint",
+        out,
+        "--object",
+        "004_sugar_box",
+        "--pairs",
+        &pairs,
+    ]);
+    let results = query["results"].as_array().unwrap();
+    assert_eq!(results.len(), 2);
+    assert_eq!(results[0]["time"], results[1]["time"], "T is symmetric");
+    assert!(results[0]["speed_start"].as_f64().unwrap() > 0.0);
+    // Broken inputs.
+    let bad = write(dir.path(), "bad.toml", "[train]\nstep = 20\n");
+    check_error(
+        &[
+            "train",
+            "--scene",
+            "tabletop",
+            "--objects",
+            "004_sugar_box",
+            "--config",
+            &bad,
+            "--out",
+            out,
+        ],
+        &["bad.toml", "step"],
+    );
+    check_error(
+        &[
+            "field",
+            "query",
+            "--checkpoint",
+            dir.path().to_str().unwrap(),
+            "--object",
+            "004_sugar_box",
+            "--pairs",
+            &pairs,
+        ],
+        &["field.toml"],
+    );
+}
