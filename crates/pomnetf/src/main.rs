@@ -15,6 +15,7 @@ use pomnetf_geometry::{AlwaysReachable, CollisionModel, Object, Pose, Scene, Spe
 use serde_json::{Value, json};
 
 mod field_cmd;
+mod field_render;
 mod plots;
 mod render;
 mod report;
@@ -184,6 +185,30 @@ enum RenderCommand {
         #[arg(long, value_enum, default_value_t = Collision::Hull)]
         collision: Collision,
     },
+    /// A heat map of a trained field's T over a plane for a fixed goal, beside S* there.
+    Field {
+        /// A checkpoint folder written by `pomnetf train`.
+        #[arg(long)]
+        checkpoint: PathBuf,
+        /// A built-in object name or an .obj/.stl mesh file.
+        #[arg(long)]
+        object: String,
+        /// The scene (default: the checkpoint's, when built in).
+        #[arg(long)]
+        scene: Option<String>,
+        /// The goal pose `x,y,z,roll,pitch,yaw`; the plane's poses take its orientation.
+        #[arg(long, allow_hyphen_values = true)]
+        goal: String,
+        /// The plane: `x=..`, `y=..` or `z=..` (meters).
+        #[arg(long)]
+        slice: field_render::Slice,
+        /// Cells per side of the heat map.
+        #[arg(long, default_value_t = 80)]
+        cells: usize,
+        /// The picture (.png).
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -207,6 +232,26 @@ fn run(command: Command) -> anyhow::Result<Value> {
         }
         Command::GenData { scene, objects, tuples, seed, sampler, out, collision } => {
             gen_data(&scene, &objects, tuples, seed, sampler.as_deref(), &out, collision)
+        }
+        Command::Render {
+            command: RenderCommand::Field { checkpoint, object, scene, goal, slice, cells, out },
+        } => {
+            let meta = pomnetf_field::checkpoint::read_meta(&checkpoint)?;
+            let scene = load_scene(scene.as_deref().unwrap_or(&meta.scene))?;
+            if scene.digest() != meta.scene_digest {
+                bail!(
+                    "{}: trained on scene `{}`, which differs from the scene given (`{}`)",
+                    checkpoint.display(),
+                    meta.scene,
+                    scene.name
+                );
+            }
+            let object = load_object(&object, Collision::Hull)?;
+            let goal = parse_pose(&goal).context("--goal")?;
+            field_render::render_field(&checkpoint, &scene, &object, &goal, slice, cells, &out)?;
+            Ok(
+                json!({ "out": out.display().to_string(), "scene": scene.name, "object": object.name }),
+            )
         }
         Command::Train {
             scene,
@@ -290,6 +335,20 @@ fn collision_model(mesh: &Path, collision: Collision) -> anyhow::Result<Collisio
             CollisionModel::ConvexPieces(pieces)
         }
     })
+}
+
+/// A pose written `x,y,z,roll,pitch,yaw`.
+fn parse_pose(text: &str) -> anyhow::Result<Pose> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|v| v.trim().parse::<f64>().with_context(|| format!("`{v}` is not a number")))
+        .collect::<anyhow::Result<_>>()?;
+    let Ok(a) = <[f64; 6]>::try_from(values.as_slice()) else {
+        bail!("`{text}`: expected x,y,z,roll,pitch,yaw (6 numbers)");
+    };
+    let pose = Pose { x: a[0], y: a[1], z: a[2], roll: a[3], pitch: a[4], yaw: a[5] };
+    pomnetf_geometry::error::check_poses_finite(&[pose])?;
+    Ok(pose.wrapped())
 }
 
 /// Reads a JSON list of poses. Coordinates are numbers; the strings "NaN", "inf" and "-inf" are

@@ -23,7 +23,8 @@ fn check_error(args: &[&str], want: &[&str]) -> String {
     let out = pomnetf(args);
     let stderr = String::from_utf8_lossy(&out.stderr).to_string();
     assert!(!out.status.success(), "pomnetf {args:?} should fail");
-    assert_eq!(out.status.code(), Some(1), "a clean failure, not a panic: {stderr}");
+    // 1 for our errors, 2 for clap's usage errors; a panic would be 101.
+    assert!(matches!(out.status.code(), Some(1 | 2)), "a clean failure, not a panic: {stderr}");
     assert!(out.stdout.is_empty(), "nothing on stdout on failure");
     assert!(!stderr.contains("panicked"), "{stderr}");
     for w in want {
@@ -385,5 +386,47 @@ fn train_then_query_a_field() {
             &pairs,
         ],
         &["field.toml"],
+    );
+}
+
+#[test]
+fn render_field_draws_a_heat_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = write(
+        dir.path(),
+        "train.toml",
+        "[data]\ntuples_per_object = 100\nseed = 1\n\n[train]\nsteps = 10\nbatch_size = 32\ncheckpoint_every = 10\n\n[train.model]\nencoder_width = 8\ngenerator_width = 16\nfourier_rows = 4\n",
+    );
+    let field = dir.path().join("field");
+    let field = field.to_str().unwrap();
+    ok_json(&[
+        "train",
+        "--scene",
+        "tabletop",
+        "--objects",
+        "004_sugar_box",
+        "--config",
+        &config,
+        "--out",
+        field,
+    ]);
+    let png = dir.path().join("field.png");
+    let png = png.to_str().unwrap();
+    let args = [
+        "render",
+        "field",
+        "--checkpoint",
+        field,
+        "--object",
+        "004_sugar_box",
+        "--goal",
+        "0.65,0.15,0.1,0,0,0",
+    ];
+    ok_json(&[&args[..], &["--slice", "z=0.1", "--cells", "16", "--out", png]].concat());
+    assert_eq!(&std::fs::read(png).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+    check_error(&[&args[..], &["--slice", "w=0.1", "--out", png]].concat(), &["w"]);
+    check_error(
+        &[&args[..], &["--slice", "z=0.1", "--scene", "cabinet", "--out", png]].concat(),
+        &["trained on scene `tabletop`"],
     );
 }
