@@ -32,10 +32,22 @@ pub(crate) fn train_step(c: &mut Criterion) {
         PairBatch::from_dataset(&data, &indices, &metric, DType::F32, &device).unwrap();
     let shapes = ShapeInput::new(&data.clouds, DType::F32, &device).unwrap();
     let mut group = c.benchmark_group("train_step");
-    group.sample_size(20);
-    for (name, eps) in [("pom_netf_b1000", Some(1e-3)), ("ntfields_b1000", None)] {
+    group.sample_size(10);
+    // The default architecture per variant, and a full-size one (Fourier 256 rows, widths 512)
+    // for comparison with the straightforward candle figure of SPEC.md §5.
+    let full = ModelConfig {
+        fourier_rows: 256,
+        encoder_width: 512,
+        generator_width: 512,
+        ..config.clone()
+    };
+    for (name, eps, config) in [
+        ("pom_netf_b1000", Some(1e-3), &config),
+        ("ntfields_b1000", None, &config),
+        ("pom_netf_full_size_b1000", Some(1e-3), &full),
+    ] {
         let varmap = VarMap::new();
-        let net = TimeFieldNet::new(&config, norm, &varmap, DType::F32, &device).unwrap();
+        let net = TimeFieldNet::new(config, norm, &varmap, DType::F32, &device).unwrap();
         let params = varmap
             .data()
             .lock()
