@@ -24,7 +24,7 @@ fn main() -> ExitCode {
         "reproduce-table1" | "reproduce-table2" | "bench-check" => {
             eprintln!(
                 "`cargo xtask {command}`: not yet available. It lands with the reproduction issue \
-                 (pomnetf-bench); today the project provides the geometry crate and the `pomnetf` \
+                 (pomnetf-bench); today the project provides the geometry and field crates and the `pomnetf` \
                  program (see README.md)."
             );
             ExitCode::FAILURE

@@ -389,16 +389,14 @@ fn train_then_query_a_field() {
     );
 }
 
-#[test]
-fn render_field_draws_a_heat_map() {
-    let dir = tempfile::tempdir().unwrap();
+/// Trains a tiny tabletop field for the sugar box in `dir/field`; returns the folder.
+fn tiny_field(dir: &Path) -> String {
     let config = write(
-        dir.path(),
-        "train.toml",
+        dir,
+        "tiny.toml",
         "[data]\ntuples_per_object = 100\nseed = 1\n\n[train]\nsteps = 10\nbatch_size = 32\ncheckpoint_every = 10\n\n[train.model]\nencoder_width = 8\ngenerator_width = 16\nfourier_rows = 4\n",
     );
-    let field = dir.path().join("field");
-    let field = field.to_str().unwrap();
+    let field = dir.join("field").to_str().unwrap().to_string();
     ok_json(&[
         "train",
         "--scene",
@@ -408,8 +406,16 @@ fn render_field_draws_a_heat_map() {
         "--config",
         &config,
         "--out",
-        field,
+        &field,
     ]);
+    field
+}
+
+#[test]
+fn render_field_draws_a_heat_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let field = tiny_field(dir.path());
+    let field = field.as_str();
     let png = dir.path().join("field.png");
     let png = png.to_str().unwrap();
     let args = [
