@@ -3,15 +3,22 @@
 //! - [`isotropic`]: Eq. 12, `S*/S + S/S*` at both ends minus 4, with S = 1 / |dT/dp| (the norm
 //!   dual to the pose metric). NTFields trains on this alone.
 //! - [`dirichlet`]: the Dirichlet energy `|dT/dp_g|^2` of Eq. 14; POM-NeTF adds `eps` times it.
+//! - [`viscous`]: the P-NTFields variant, Eq. 12 on the viscous speed
+//!   `S_v = 1 / (1/S + gamma lap tau)` at each end (the Laplacian of tau with respect to that
+//!   end, as the P-NTFields reference code applies its viscosity).
 
 use candle_core::{Result, Tensor};
 use pomnetf_geometry::PoseMetric;
 
 use crate::convert::SpeedTargets;
-use crate::model::FieldOutput;
+use crate::model::{FieldOutput, TauLaplacians};
 
 /// Keeps |dT/dp| away from zero inside the square root.
 const NORM_EPS: f64 = 1e-12;
+
+/// The smallest `1 / S_v` the viscous loss accepts: a Laplacian term that would make the
+/// viscous slowness negative is clipped here (and passes no gradient).
+const MIN_VISCOUS_SLOWNESS: f64 = 1e-6;
 
 /// Squared dual norm of gradients `(batch, 6)` under the metric: `(batch, 1)`.
 pub fn dual_norm_sqr(grad: &Tensor, metric: &PoseMetric) -> Result<Tensor> {
@@ -59,4 +66,25 @@ pub fn pom_netf(
 ) -> Result<Tensor> {
     let res = (isotropic(out, targets, metric)? + dirichlet(out, metric)?.affine(eps, 0.0)?)?;
     Ok(res)
+}
+
+/// The P-NTFields objective: Eq. 12 on the viscous speed at both ends, a scalar. With
+/// `gamma = 0` it equals [`isotropic`].
+pub fn viscous(
+    out: &FieldOutput,
+    laplacians: &TauLaplacians,
+    targets: &SpeedTargets,
+    metric: &PoseMetric,
+    gamma: f64,
+) -> Result<Tensor> {
+    let end = |grad: &Tensor, lap: &Tensor, target: &Tensor| -> Result<Tensor> {
+        let slowness = dual_norm_sqr(grad, metric)?.affine(1.0, NORM_EPS)?.sqrt()?;
+        let viscous = (slowness + lap.affine(gamma, 0.0)?)?.maximum(MIN_VISCOUS_SLOWNESS)?;
+        let ratio = (viscous * target)?;
+        ratio.clone() + ratio.recip()?
+    };
+    let per_pair = (end(&out.grad_start, &laplacians.start, &targets.start)?
+        + end(&out.grad_goal, &laplacians.goal, &targets.goal)?)?
+    .affine(1.0, -4.0)?;
+    per_pair.mean_all()
 }

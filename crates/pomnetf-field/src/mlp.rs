@@ -28,6 +28,80 @@ impl Softplus {
     pub fn derivative(&self, z: &Tensor) -> Result<Tensor> {
         candle_nn::ops::sigmoid(&z.affine(self.beta, 0.0)?)
     }
+
+    /// The first and second derivatives, `sigmoid(beta z)` and `beta s (1 - s)`.
+    pub fn derivatives(&self, z: &Tensor) -> Result<(Tensor, Tensor)> {
+        let s = self.derivative(z)?;
+        let second = (s.affine(-1.0, 1.0)? * &s)?.affine(self.beta, 0.0)?;
+        Ok((s, second))
+    }
+}
+
+/// A value with its derivatives along `k` directions in each of `groups` groups, propagated
+/// forward (forward-mode second order, as the P-NTFields viscosity needs).
+///
+/// - `value` `(rows, d)`;
+/// - `jac` `(groups * k, rows, d)`: the directional derivatives, group-major;
+/// - `lap` `(groups, rows, d)`: per group, the sum of the second derivatives along its `k`
+///   directions (the Laplacian when the directions are orthonormal in the metric).
+#[derive(Debug, Clone)]
+pub struct Jet {
+    /// The value `(rows, d)`.
+    pub value: Tensor,
+    /// First directional derivatives `(groups * k, rows, d)`.
+    pub jac: Tensor,
+    /// Sums of second directional derivatives per group `(groups, rows, d)`.
+    pub lap: Tensor,
+    /// Directions per group.
+    pub k: usize,
+}
+
+impl Jet {
+    /// Number of direction groups.
+    pub fn groups(&self) -> Result<usize> {
+        self.lap.dim(0)
+    }
+
+    /// Through `y = x W^T + b`.
+    fn linear(&self, layer: &Linear) -> Result<Jet> {
+        let w_t = layer.weight().t()?;
+        let through = |t: &Tensor| -> Result<Tensor> {
+            let (a, rows, d) = t.dims3()?;
+            t.reshape((a * rows, d))?.matmul(&w_t)?.reshape((a, rows, ()))
+        };
+        Ok(Jet {
+            value: layer.forward(&self.value)?,
+            jac: through(&self.jac)?,
+            lap: through(&self.lap)?,
+            k: self.k,
+        })
+    }
+
+    /// Through an elementwise `h = act(z)`: `dh = act'(z) dz`,
+    /// `lap h = act''(z) |dz|^2 + act'(z) lap z`, with `|dz|^2` summed per group.
+    fn activate(&self, act: Softplus) -> Result<Jet> {
+        let (d1, d2) = act.derivatives(&self.value)?;
+        let (gk, rows, d) = self.jac.dims3()?;
+        let groups = gk / self.k;
+        let sq = self.jac.sqr()?.reshape((groups, self.k, rows, d))?.sum(1)?;
+        let lap = (sq.broadcast_mul(&d2)? + self.lap.broadcast_mul(&d1)?)?;
+        Ok(Jet {
+            value: act.forward(&self.value)?,
+            jac: self.jac.broadcast_mul(&d1)?,
+            lap,
+            k: self.k,
+        })
+    }
+
+    /// The sum of two jets of the same directions.
+    fn add(&self, other: &Jet) -> Result<Jet> {
+        Ok(Jet {
+            value: (&self.value + &other.value)?,
+            jac: (&self.jac + &other.jac)?,
+            lap: (&self.lap + &other.lap)?,
+            k: self.k,
+        })
+    }
 }
 
 /// What the forward pass keeps for the reverse pass: each layer's pre-activation.
@@ -102,6 +176,20 @@ impl ResMlp {
     /// The forward pass alone.
     pub fn forward(&self, x: &Tensor) -> Result<Tensor> {
         Ok(self.forward_cached(x)?.0)
+    }
+
+    /// The forward pass in forward mode: value, directional derivatives and Laplacians of the
+    /// output, given those of the input ([`Jet`]).
+    pub fn forward_jet(&self, x: &Jet) -> Result<Jet> {
+        let mut h = x.linear(&self.input)?.activate(self.act)?;
+        for (a, b) in &self.blocks {
+            let hb = h.linear(a)?.activate(self.act)?.linear(b)?.activate(self.act)?;
+            h = h.add(&hb)?;
+        }
+        match &self.output {
+            Some(out) => h.linear(out),
+            None => Ok(h),
+        }
     }
 
     /// The gradient of `sum(g_out * y)` with respect to the input `x`, as differentiable tensor

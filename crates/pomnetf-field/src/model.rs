@@ -14,12 +14,13 @@
 use candle_core::{DType, Device, Result, Tensor};
 use candle_nn::{VarBuilder, VarMap};
 use pomnetf_geometry::parry::bounding_volume::Aabb;
+use pomnetf_geometry::{POSE_DIM, PoseMetric};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::config::ModelConfig;
 use crate::convert::PairBatch;
-use crate::mlp::{MlpCache, ResMlp, Softplus};
+use crate::mlp::{Jet, MlpCache, ResMlp, Softplus};
 use crate::pointnet::{PointNetSsg, ShapeInput};
 
 /// Number of pose features: 3 positions, 3 sines, 3 cosines.
@@ -66,6 +67,19 @@ pub struct FieldOutput {
     pub grad_start: Tensor,
     /// dT/dp_g `(batch, 6)`.
     pub grad_goal: Tensor,
+}
+
+/// The Laplacians of tau at both ends, for the P-NTFields viscosity.
+///
+/// Each is `sum_i w_i^-2 d^2 tau / dp_i^2` over that end's six coordinates, `w_i` 1 for
+/// positions and the metric's rotation weight for angles: the Laplacian in the coordinates
+/// where the pose metric is Euclidean. `(batch, 1)` each.
+#[derive(Debug, Clone)]
+pub struct TauLaplacians {
+    /// The Laplacian of tau with respect to p_s.
+    pub start: Tensor,
+    /// The Laplacian of tau with respect to p_g.
+    pub goal: Tensor,
 }
 
 /// The network. Its parameters live in the `VarMap` it was built on; the names under it
@@ -181,22 +195,143 @@ impl TimeFieldNet {
         let code = codes.index_select(&batch.object_index, 0)?;
         let (y, gen_cache) = self.generator.forward_cached(&Tensor::cat(&[&hi, &lo, &code], 1)?)?;
         let tau = candle_nn::ops::sigmoid(&y.affine(TAU_SLOPE, 0.0)?)?;
-        let time = batch.distance.div(&tau)?;
 
         // dy/dp by the hand-written reverse pass.
         let grad_y = Tensor::ones((n, 1), self.dtype, &self.device)?;
         let dy_dp =
             self.reverse(&grad_y, &gen_cache, &enc_cache, (&e_s, &e_g), (&sin_z, &cos_z), &angles)?;
-        let dy_ds = dy_dp.narrow(0, 0, n)?;
-        let dy_dg = dy_dp.narrow(0, n, n)?;
+        self.time_and_gradients(batch, &tau, &dy_dp.narrow(0, 0, n)?, &dy_dp.narrow(0, n, n)?)
+    }
+
+    /// T, dT/dp at both ends and the Laplacians of tau at both ends, by forward-mode second
+    /// order propagation through the whole network (P-NTFields). The gradients agree with
+    /// [`TimeFieldNet::forward`]'s; the cost is about seven forward passes.
+    pub fn forward_laplacian(
+        &self,
+        batch: &PairBatch,
+        codes: &Tensor,
+        metric: &PoseMetric,
+    ) -> Result<(FieldOutput, TauLaplacians)> {
+        let n = batch.starts.dim(0)?;
+        let poses = Tensor::cat(&[&batch.starts, &batch.goals], 0)?;
+        let fourier = self.fourier_jet(&poses, metric.rot_weight)?;
+        let e = self.encoder.forward_jet(&fourier)?;
+        let w = self.config.encoder_width;
+        let half = |t: &Tensor, dim: usize, part: usize| t.narrow(dim, part * n, n);
+        let (e_s, e_g) = (half(&e.value, 0, 0)?, half(&e.value, 0, 1)?);
+        let (j_s, j_g) = (half(&e.jac, 1, 0)?, half(&e.jac, 1, 1)?);
+        let (l_s, l_g) = (half(&e.lap, 1, 0)?, half(&e.lap, 1, 1)?);
+        // hi = max(e_s, e_g), lo = min: each coordinate's derivatives come from the pose that
+        // supplied it (the kink has measure zero).
+        let m = e_s.ge(&e_g)?.to_dtype(self.dtype)?;
+        let not_m = m.affine(-1.0, 1.0)?;
+        let code = codes.index_select(&batch.object_index, 0)?;
+        let zeros_j = Tensor::zeros((POSE_DIM, n, code.dim(1)?), self.dtype, &self.device)?;
+        let zeros_l = Tensor::zeros((1, n, code.dim(1)?), self.dtype, &self.device)?;
+        let routed = |t: &Tensor, to_hi: &Tensor, to_lo: &Tensor, zeros: &Tensor| {
+            Tensor::cat(&[&t.broadcast_mul(to_hi)?, &t.broadcast_mul(to_lo)?, zeros], 2)
+        };
+        let input = Jet {
+            value: Tensor::cat(&[&e_s.maximum(&e_g)?, &e_s.minimum(&e_g)?, &code], 1)?,
+            jac: Tensor::cat(
+                &[&routed(&j_s, &m, &not_m, &zeros_j)?, &routed(&j_g, &not_m, &m, &zeros_j)?],
+                0,
+            )?,
+            lap: Tensor::cat(
+                &[&routed(&l_s, &m, &not_m, &zeros_l)?, &routed(&l_g, &not_m, &m, &zeros_l)?],
+                0,
+            )?,
+            k: POSE_DIM,
+        };
+        debug_assert_eq!(input.jac.dims3()?, (2 * POSE_DIM, n, 2 * w + code.dim(1)?));
+        let y = self.generator.forward_jet(&input)?;
+        let tau = candle_nn::ops::sigmoid(&y.value.affine(TAU_SLOPE, 0.0)?)?;
+        let one_minus = tau.affine(-1.0, 1.0)?;
+        let d1 = (&one_minus * &tau)?.affine(TAU_SLOPE, 0.0)?;
+        let d2 = (&d1 * tau.affine(-2.0, 1.0)?)?.affine(TAU_SLOPE, 0.0)?;
+        let sq = y.jac.sqr()?.reshape((2, POSE_DIM, n, 1))?.sum(1)?;
+        let lap = (sq.broadcast_mul(&d2)? + y.lap.broadcast_mul(&d1)?)?;
+        // Back from directions v_i = e_i / w_i to plain partial derivatives dy/dp_i.
+        let unscale = self.direction_lengths(metric.rot_weight)?;
+        let dy = |group: usize| -> Result<Tensor> {
+            y.jac.narrow(0, group * POSE_DIM, POSE_DIM)?.squeeze(2)?.t()?.broadcast_mul(&unscale)
+        };
+        let out = self.time_and_gradients(batch, &tau, &dy(0)?, &dy(1)?)?;
+        let laps = TauLaplacians { start: lap.get(0)?, goal: lap.get(1)? };
+        Ok((out, laps))
+    }
+
+    /// `(1, 6)`: the metric lengths `w_i` of the coordinate axes (1 for positions, the rotation
+    /// weight for angles); the direction `e_i / w_i` has unit length.
+    fn direction_lengths(&self, rot_weight: f64) -> Result<Tensor> {
+        let w = rot_weight;
+        Tensor::from_vec(vec![1.0, 1.0, 1.0, w, w, w], (1, POSE_DIM), &self.device)?
+            .to_dtype(self.dtype)
+    }
+
+    /// The Fourier features of poses `(rows, 6)` as a jet along the six metric-orthonormal
+    /// directions of each pose.
+    fn fourier_jet(&self, poses: &Tensor, rot_weight: f64) -> Result<Jet> {
+        let (features, angles) = self.pose_features(poses)?;
+        let tau2 = std::f64::consts::TAU;
+        let z = features.matmul(&self.fourier_b.t()?)?.affine(tau2, 0.0)?;
+        let norm = &self.normalization;
+        let a = norm.angle_scale;
+        let b = &self.fourier_b;
+        // Position directions: dz/dx_i = 2 pi B[:, i] / scale, the same for every row.
+        let rows = poses.dim(0)?;
+        let j_pos = b
+            .narrow(1, 0, 3)?
+            .t()?
+            .affine(tau2 / norm.scale, 0.0)?
+            .unsqueeze(1)?
+            .broadcast_as((3, rows, self.config.fourier_rows))?;
+        // Angle direction j (length w): dz = 2 pi a / w (cos a_j B[:, 3 + j] - sin a_j B[:, 6 + j]).
+        let (sin_a, cos_a) = (angles.sin()?, angles.cos()?);
+        let b_sin = b.narrow(1, 3, 3)?.t()?.unsqueeze(1)?;
+        let b_cos = b.narrow(1, 6, 3)?.t()?.unsqueeze(1)?;
+        let j_ang = (cos_a.t()?.unsqueeze(2)?.broadcast_mul(&b_sin)?
+            - sin_a.t()?.unsqueeze(2)?.broadcast_mul(&b_cos)?)?
+        .affine(tau2 * a / rot_weight, 0.0)?;
+        let j_z = Tensor::cat(&[&j_pos, &j_ang], 0)?;
+        // Second derivatives: positions none; angles -(2 pi a / w^2)(sin a_j B_sin + cos a_j B_cos).
+        let l_z = (sin_a.matmul(&b.narrow(1, 3, 3)?.t()?)?
+            + cos_a.matmul(&b.narrow(1, 6, 3)?.t()?)?)?
+        .affine(-tau2 * a / (rot_weight * rot_weight), 0.0)?;
+        let (sin_z, cos_z) = (z.sin()?, z.cos()?);
+        let sq = j_z.sqr()?.sum_keepdim(0)?;
+        let lap_sin =
+            ((sq.broadcast_mul(&sin_z)?.neg()?) + l_z.broadcast_mul(&cos_z)?.unsqueeze(0)?)?;
+        let lap_cos =
+            ((sq.broadcast_mul(&cos_z)?.neg()?) - l_z.broadcast_mul(&sin_z)?.unsqueeze(0)?)?;
+        Ok(Jet {
+            value: Tensor::cat(&[&sin_z, &cos_z], 1)?,
+            jac: Tensor::cat(
+                &[&j_z.broadcast_mul(&cos_z)?, &j_z.broadcast_mul(&sin_z)?.neg()?],
+                2,
+            )?,
+            lap: Tensor::cat(&[&lap_sin, &lap_cos], 2)?,
+            k: POSE_DIM,
+        })
+    }
+
+    /// T = D / tau and its gradients from dy/dp at both ends `(batch, 6)`.
+    fn time_and_gradients(
+        &self,
+        batch: &PairBatch,
+        tau: &Tensor,
+        dy_ds: &Tensor,
+        dy_dg: &Tensor,
+    ) -> Result<FieldOutput> {
+        let time = batch.distance.div(tau)?;
         // T = D / tau: dT/dp = dD/dp / tau - D / tau^2 * tau' * dy/dp, tau' = 0.1 tau (1 - tau).
-        let dtau_dy = (tau.affine(-1.0, 1.0)? * &tau)?.affine(TAU_SLOPE, 0.0)?;
+        let dtau_dy = (tau.affine(-1.0, 1.0)? * tau)?.affine(TAU_SLOPE, 0.0)?;
         let coef = (batch.distance.div(&tau.sqr()?)? * dtau_dy)?;
         let grad_start =
-            (batch.distance_grad_start.broadcast_div(&tau)? - dy_ds.broadcast_mul(&coef)?)?;
+            (batch.distance_grad_start.broadcast_div(tau)? - dy_ds.broadcast_mul(&coef)?)?;
         let grad_goal =
-            (batch.distance_grad_goal.broadcast_div(&tau)? - dy_dg.broadcast_mul(&coef)?)?;
-        Ok(FieldOutput { time, tau, grad_start, grad_goal })
+            (batch.distance_grad_goal.broadcast_div(tau)? - dy_dg.broadcast_mul(&coef)?)?;
+        Ok(FieldOutput { time, tau: tau.clone(), grad_start, grad_goal })
     }
 
     /// Features `(rows, 9)` of poses `(rows, 6)`, and the angles `(rows, 3)` for the reverse pass.

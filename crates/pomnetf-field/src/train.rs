@@ -33,6 +33,16 @@ pub enum Variant {
     PomNetf,
     /// Eq. 12 alone (NTFields).
     Ntfields,
+    /// Eq. 12 on the viscous speed (the Laplacian of tau, weight `viscosity`), progressive
+    /// schedule (P-NTFields).
+    PNtfields,
+}
+
+impl Variant {
+    /// Whether the progressive speed schedule applies (POM-NeTF and P-NTFields).
+    pub fn is_progressive(self) -> bool {
+        matches!(self, Variant::PomNetf | Variant::PNtfields)
+    }
 }
 
 /// Training settings, from the `[train]` table of a config; every default is documented.
@@ -58,6 +68,9 @@ pub struct TrainConfig {
     pub weight_decay: f64,
     /// Weight eps of the Dirichlet energy (pom-netf only). Default: 1e-3.
     pub dirichlet_eps: f64,
+    /// Weight gamma of the Laplacian of tau in the viscous speed (p-ntfields only), in the
+    /// metric's units (m^2). Default: 1e-3 (P-NTFields).
+    pub viscosity: f64,
     /// Progressive schedule: the target is `alpha S* + (1 - alpha) s_const`, alpha rising
     /// linearly from `alpha_start` to 1 over the first `alpha_ramp` share of the steps.
     /// Default: 0.5 (ntfields ignores it and uses 1).
@@ -91,6 +104,7 @@ impl Default for TrainConfig {
             lr_final: 1e-4,
             weight_decay: 0.0,
             dirichlet_eps: 1e-3,
+            viscosity: 1e-3,
             alpha_start: 0.5,
             alpha_ramp: 0.5,
             validation_fraction: 0.05,
@@ -100,6 +114,28 @@ impl Default for TrainConfig {
             seed: 0,
         }
     }
+}
+
+/// The training loss of `cfg.variant` on one batch, a scalar.
+pub fn variant_loss(
+    net: &TimeFieldNet,
+    cfg: &TrainConfig,
+    batch: &PairBatch,
+    codes: &Tensor,
+    targets: &SpeedTargets,
+    metric: &PoseMetric,
+) -> Result<Tensor> {
+    let loss = match cfg.variant {
+        Variant::PomNetf => {
+            loss::pom_netf(&net.forward(batch, codes)?, targets, metric, cfg.dirichlet_eps)?
+        }
+        Variant::Ntfields => loss::isotropic(&net.forward(batch, codes)?, targets, metric)?,
+        Variant::PNtfields => {
+            let (out, laps) = net.forward_laplacian(batch, codes, metric)?;
+            loss::viscous(&out, &laps, targets, metric, cfg.viscosity)?
+        }
+    };
+    Ok(loss)
 }
 
 /// Speed errors of a field on held-out tuples.
@@ -260,12 +296,11 @@ pub fn train(
                     * (cfg.lr - cfg.lr_final)
                     * (1.0 + (std::f64::consts::PI * progress_share).cos()));
         opt.set_learning_rate(lr);
-        let alpha = match cfg.variant {
-            Variant::Ntfields => 1.0,
-            Variant::PomNetf => {
-                let ramp = (progress_share / cfg.alpha_ramp.max(1e-9)).min(1.0);
-                cfg.alpha_start + (1.0 - cfg.alpha_start) * ramp
-            }
+        let alpha = if cfg.variant.is_progressive() {
+            let ramp = (progress_share / cfg.alpha_ramp.max(1e-9)).min(1.0);
+            cfg.alpha_start + (1.0 - cfg.alpha_start) * ramp
+        } else {
+            1.0
         };
         for slot in indices.iter_mut() {
             *slot = train_idx[batch_rng.random_range(0..train_idx.len())];
@@ -273,11 +308,7 @@ pub fn train(
         let (batch, targets) = PairBatch::from_dataset(data, &indices, &metric, dtype, &device)?;
         let targets = progressive(&targets, alpha, s_const, floor)?;
         let codes = net.shape_codes(&shapes)?;
-        let out = net.forward(&batch, &codes)?;
-        let loss = match cfg.variant {
-            Variant::PomNetf => loss::pom_netf(&out, &targets, &metric, cfg.dirichlet_eps)?,
-            Variant::Ntfields => loss::isotropic(&out, &targets, &metric)?,
-        };
+        let loss = variant_loss(&net, cfg, &batch, &codes, &targets, &metric)?;
         let value = loss.to_dtype(DType::F64)?.to_scalar::<f64>()?;
         if !value.is_finite() {
             restore(&params, &snapshot)?;

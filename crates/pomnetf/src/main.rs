@@ -141,6 +141,8 @@ enum VariantArg {
     PomNetf,
     /// Eq. 12 alone.
     Ntfields,
+    /// Eq. 12 on the viscous speed (Laplacian of tau) with the progressive schedule.
+    PNtfields,
 }
 
 #[derive(Debug, Subcommand)]
@@ -276,6 +278,7 @@ fn run(command: Command) -> anyhow::Result<Value> {
                 variant: variant.map(|v| match v {
                     VariantArg::PomNetf => pomnetf_field::train::Variant::PomNetf,
                     VariantArg::Ntfields => pomnetf_field::train::Variant::Ntfields,
+                    VariantArg::PNtfields => pomnetf_field::train::Variant::PNtfields,
                 }),
                 config: config.as_deref(),
                 tuples,

@@ -5,9 +5,9 @@ use candle_nn::{AdamW, Optimizer, ParamsAdamW, VarMap};
 use criterion::Criterion;
 use pomnetf_field::config::ModelConfig;
 use pomnetf_field::convert::PairBatch;
-use pomnetf_field::loss;
 use pomnetf_field::model::{FOURIER_B, PoseNormalization, TimeFieldNet};
 use pomnetf_field::pointnet::ShapeInput;
+use pomnetf_field::train::{TrainConfig, Variant, variant_loss};
 use pomnetf_geometry::dataset::{DatasetConfig, generate};
 use pomnetf_geometry::sample::PairSamplerConfig;
 use pomnetf_geometry::{AlwaysReachable, Object, PoseMetric, Scene};
@@ -41,11 +41,21 @@ pub(crate) fn train_step(c: &mut Criterion) {
         generator_width: 512,
         ..config.clone()
     };
-    for (name, eps, config) in [
-        ("pom_netf_b1000", Some(1e-3), &config),
-        ("ntfields_b1000", None, &config),
-        ("pom_netf_full_size_b1000", Some(1e-3), &full),
+    // P-NTFields-size net (the PyTorch reference: 83 ms per step at batch 1000).
+    let pnt_size = ModelConfig {
+        fourier_rows: 128,
+        encoder_width: 128,
+        generator_width: 256,
+        ..config.clone()
+    };
+    for (name, variant, config) in [
+        ("pom_netf_b1000", Variant::PomNetf, &config),
+        ("ntfields_b1000", Variant::Ntfields, &config),
+        ("p_ntfields_b1000", Variant::PNtfields, &config),
+        ("pom_netf_pnt_size_b1000", Variant::PomNetf, &pnt_size),
+        ("pom_netf_full_size_b1000", Variant::PomNetf, &full),
     ] {
+        let cfg = TrainConfig { variant, model: config.clone(), ..TrainConfig::default() };
         let varmap = VarMap::new();
         let net = TimeFieldNet::new(config, norm, &varmap, DType::F32, &device).unwrap();
         let params = varmap
@@ -60,11 +70,8 @@ pub(crate) fn train_step(c: &mut Criterion) {
         group.bench_function(name, |b| {
             b.iter(|| {
                 let codes = net.shape_codes(&shapes).unwrap();
-                let out = net.forward(black_box(&batch), &codes).unwrap();
-                let l = match eps {
-                    Some(eps) => loss::pom_netf(&out, &targets, &metric, eps).unwrap(),
-                    None => loss::isotropic(&out, &targets, &metric).unwrap(),
-                };
+                let l =
+                    variant_loss(&net, &cfg, black_box(&batch), &codes, &targets, &metric).unwrap();
                 opt.backward_step(&l).unwrap();
             })
         });

@@ -104,11 +104,37 @@ fn input_gradients_match_finite_differences() {
     }
 }
 
+/// The three training objectives, as the trainer computes them.
+#[derive(Debug, Clone, Copy)]
+enum Objective {
+    /// Eq. 12 + eps Dirichlet (eps = 0: NTFields).
+    Dirichlet(f64),
+    /// Eq. 12 on the viscous speed with this gamma (P-NTFields).
+    Viscous(f64),
+}
+
 /// The loss as a function of the weights, for finite differences.
-fn loss_value(f: &Fixture, batch: &PairBatch, targets: &SpeedTargets, eps: f64) -> f64 {
+fn loss_tensor(f: &Fixture, batch: &PairBatch, targets: &SpeedTargets, obj: Objective) -> Tensor {
     let codes = f.net.shape_codes(&f.shapes).unwrap();
-    let out = f.net.forward(batch, &codes).unwrap();
-    loss::pom_netf(&out, targets, &f.metric, eps).unwrap().to_scalar::<f64>().unwrap()
+    match obj {
+        Objective::Dirichlet(eps) => {
+            let out = f.net.forward(batch, &codes).unwrap();
+            loss::pom_netf(&out, targets, &f.metric, eps).unwrap()
+        }
+        Objective::Viscous(gamma) => {
+            let (out, laps) = f.net.forward_laplacian(batch, &codes, &f.metric).unwrap();
+            loss::viscous(&out, &laps, targets, &f.metric, gamma).unwrap()
+        }
+    }
+}
+
+fn random_targets(n: usize, seed: u64) -> SpeedTargets {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let speeds: Vec<f64> = (0..2 * n).map(|_| rng.random_range(0.1..1.0)).collect();
+    SpeedTargets {
+        start: Tensor::from_vec(speeds[..n].to_vec(), (n, 1), &Device::Cpu).unwrap(),
+        goal: Tensor::from_vec(speeds[n..].to_vec(), (n, 1), &Device::Cpu).unwrap(),
+    }
 }
 
 #[test]
@@ -117,17 +143,10 @@ fn loss_weight_gradients_match_finite_differences() {
     let (starts, goals, objects) = random_pairs(8, 3);
     let batch =
         PairBatch::new(&starts, &goals, &objects, &f.metric, DType::F64, &Device::Cpu).unwrap();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
-    let speeds: Vec<f64> = (0..16).map(|_| rng.random_range(0.1..1.0)).collect();
-    let targets = SpeedTargets {
-        start: Tensor::from_vec(speeds[..8].to_vec(), (8, 1), &Device::Cpu).unwrap(),
-        goal: Tensor::from_vec(speeds[8..].to_vec(), (8, 1), &Device::Cpu).unwrap(),
-    };
-    // eps = 0: Eq. 12 alone (NTFields); eps = 0.1: POM-NeTF with a visible Dirichlet term.
-    for eps in [0.0, 0.1] {
-        let codes = f.net.shape_codes(&f.shapes).unwrap();
-        let out = f.net.forward(&batch, &codes).unwrap();
-        let grads = loss::pom_netf(&out, &targets, &f.metric, eps).unwrap().backward().unwrap();
+    let targets = random_targets(8, 4);
+    // NTFields, POM-NeTF with a visible Dirichlet term, P-NTFields with a visible viscosity.
+    for obj in [Objective::Dirichlet(0.0), Objective::Dirichlet(0.1), Objective::Viscous(0.05)] {
+        let grads = loss_tensor(&f, &batch, &targets, obj).backward().unwrap();
         let vars: Vec<(String, Var)> = {
             let data = f.varmap.data().lock().unwrap();
             let mut v: Vec<_> = data.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
@@ -151,16 +170,17 @@ fn loss_weight_gradients_match_finite_differences() {
                     v[j] += delta;
                     var.set(&Tensor::from_vec(v, var.dims(), &Device::Cpu).unwrap()).unwrap();
                 };
+                let value = || loss_tensor(&f, &batch, &targets, obj).to_scalar::<f64>().unwrap();
                 set(h);
-                let plus = loss_value(&f, &batch, &targets, eps);
+                let plus = value();
                 set(-h);
-                let minus = loss_value(&f, &batch, &targets, eps);
+                let minus = value();
                 set(0.0);
                 let fd = (plus - minus) / (2.0 * h);
                 let err = (grad[j] - fd).abs() / fd.abs().max(1e-4);
                 assert!(
                     err < 1e-5,
-                    "eps {eps}: d loss / d {name}[{j}]: {} vs {fd} ({err:e})",
+                    "{obj:?}: d loss / d {name}[{j}]: {} vs {fd} ({err:e})",
                     grad[j]
                 );
                 checked += 1;
@@ -168,6 +188,94 @@ fn loss_weight_gradients_match_finite_differences() {
         }
         assert!(checked >= 20, "checked {checked} weights");
     }
+}
+
+#[test]
+fn forward_mode_gradients_equal_the_reverse_pass() {
+    let f = fixture(DType::F64);
+    let (starts, goals, objects) = random_pairs(16, 6);
+    let batch =
+        PairBatch::new(&starts, &goals, &objects, &f.metric, DType::F64, &Device::Cpu).unwrap();
+    let codes = f.net.shape_codes(&f.shapes).unwrap();
+    let reverse = f.net.forward(&batch, &codes).unwrap();
+    let (forward, _) = f.net.forward_laplacian(&batch, &codes, &f.metric).unwrap();
+    let flat = |t: &Tensor| t.flatten_all().unwrap().to_vec1::<f64>().unwrap();
+    for (what, a, b) in [
+        ("T", &reverse.time, &forward.time),
+        ("dT/dp_s", &reverse.grad_start, &forward.grad_start),
+        ("dT/dp_g", &reverse.grad_goal, &forward.grad_goal),
+    ] {
+        for (x, y) in flat(a).iter().zip(flat(b)) {
+            assert!((x - y).abs() <= 1e-10 * x.abs().max(1.0), "{what}: {x} vs {y}");
+        }
+    }
+}
+
+#[test]
+fn tau_laplacians_match_finite_differences() {
+    let f = fixture(DType::F64);
+    let (starts, goals, objects) = random_pairs(12, 7);
+    let batch =
+        PairBatch::new(&starts, &goals, &objects, &f.metric, DType::F64, &Device::Cpu).unwrap();
+    let codes = f.net.shape_codes(&f.shapes).unwrap();
+    let (_, laps) = f.net.forward_laplacian(&batch, &codes, &f.metric).unwrap();
+    let lap_start = laps.start.flatten_all().unwrap().to_vec1::<f64>().unwrap();
+    let lap_goal = laps.goal.flatten_all().unwrap().to_vec1::<f64>().unwrap();
+    let tau = |s: Pose, g: Pose, o: u32| {
+        let b = PairBatch::new(&[s], &[g], &[o], &f.metric, DType::F64, &Device::Cpu).unwrap();
+        f.net.forward(&b, &codes).unwrap().tau.flatten_all().unwrap().to_vec1::<f64>().unwrap()[0]
+    };
+    // Second differences along each metric-orthonormal axis e_i / w_i, Richardson-extrapolated
+    // from steps h and 2h so the O(h^2) truncation cancels.
+    let w = f.metric.rot_weight;
+    let second_differences = |s: Pose, g: Pose, o: u32, h: f64| {
+        let (mut fd_s, mut fd_g) = (0.0, 0.0);
+        let mid = tau(s, g, o);
+        for k in 0..POSE_DIM {
+            let mut step = [0.0; POSE_DIM];
+            step[k] = if k < 3 { h } else { h / w };
+            let neg = step.map(|v| -v);
+            fd_s += (tau(s.offset(&step), g, o) - 2.0 * mid + tau(s.offset(&neg), g, o)) / (h * h);
+            fd_g += (tau(s, g.offset(&step), o) - 2.0 * mid + tau(s, g.offset(&neg), o)) / (h * h);
+        }
+        (fd_s, fd_g)
+    };
+    let h = 2e-4;
+    let mut checked = 0;
+    for i in 0..starts.len() {
+        let (s, g, o) = (starts[i], goals[i], objects[i]);
+        let (s1, g1) = second_differences(s, g, o, h);
+        let (s2, g2) = second_differences(s, g, o, 2.0 * h);
+        // tau is smooth except where max/min of the embeddings switch; a stencil straddling
+        // such a kink shows as disagreeing step sizes, and the pair is not a fair test.
+        let scale = s1.abs().max(g1.abs()).max(1e-2);
+        if (s1 - s2).abs().max((g1 - g2).abs()) > 1e-3 * scale {
+            continue;
+        }
+        let (fd_s, fd_g) = ((4.0 * s1 - s2) / 3.0, (4.0 * g1 - g2) / 3.0);
+        // Second differences lose about 1e-16 / h^2 absolutely; compare on the Laplacians' scale.
+        for (what, got, want) in [("start", lap_start[i], fd_s), ("goal", lap_goal[i], fd_g)] {
+            let err = (got - want).abs() / scale;
+            assert!(err < 1e-5, "lap tau wrt p_{what}[{i}]: {got} vs {want} ({err:e})");
+        }
+        checked += 1;
+    }
+    assert!(checked >= 9, "only {checked} of {} pairs away from max/min kinks", starts.len());
+}
+
+#[test]
+fn viscous_loss_without_viscosity_is_eq_12() {
+    let f = fixture(DType::F64);
+    let (starts, goals, objects) = random_pairs(8, 8);
+    let batch =
+        PairBatch::new(&starts, &goals, &objects, &f.metric, DType::F64, &Device::Cpu).unwrap();
+    let targets = random_targets(8, 9);
+    let plain = loss_tensor(&f, &batch, &targets, Objective::Dirichlet(0.0));
+    let viscous0 = loss_tensor(&f, &batch, &targets, Objective::Viscous(0.0));
+    let viscous = loss_tensor(&f, &batch, &targets, Objective::Viscous(0.05));
+    let v = |t: &Tensor| t.to_scalar::<f64>().unwrap();
+    assert!((v(&plain) - v(&viscous0)).abs() < 1e-12, "{} vs {}", v(&plain), v(&viscous0));
+    assert!((v(&plain) - v(&viscous)).abs() > 1e-6, "gamma 0.05 must change the loss");
 }
 
 #[test]

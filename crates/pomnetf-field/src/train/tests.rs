@@ -307,6 +307,9 @@ fn bad_inputs_are_clear_errors() {
     };
     let err = train(&scene, &data, &wider, dir.path(), true, false).unwrap_err().to_string();
     assert!(err.contains("field.toml") && err.contains("same variant and architecture"), "{err}");
+    let viscous = TrainConfig { variant: Variant::PNtfields, ..more.clone() };
+    let err = train(&scene, &data, &viscous, dir.path(), true, false).unwrap_err().to_string();
+    assert!(err.contains("PNtfields") && err.contains("same variant"), "{err}");
 
     // A checkpoint of another architecture, loaded directly.
     let meta_path = dir.path().join(checkpoint::META_FILE);
