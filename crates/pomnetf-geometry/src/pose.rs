@@ -14,7 +14,10 @@ pub const POSE_DIM: usize = 6;
 ///
 /// Fields are plain coordinates without an invariant; [`Pose::new`] and [`Pose::wrapped`] wrap the
 /// angles to (-pi, pi].
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+///
+/// In JSON and TOML a pose is the array `[x, y, z, roll, pitch, yaw]`; reading wraps the angles.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(from = "[Real; POSE_DIM]", into = "[Real; POSE_DIM]")]
 pub struct Pose {
     /// Position x of the object frame, meters, world frame.
     pub x: Real,

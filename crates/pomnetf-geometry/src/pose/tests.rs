@@ -73,3 +73,14 @@ proptest! {
         prop_assert!((m.distance(&a, &b) - m.distance(&b, &a)).abs() < 1e-12);
     }
 }
+
+#[test]
+fn poses_serialize_as_coordinate_arrays() {
+    let p = Pose::new(0.1, -0.2, 0.3, 0.4, -0.5, 3.0);
+    let text = serde_json::to_string(&p).unwrap();
+    assert_eq!(text, "[0.1,-0.2,0.3,0.4,-0.5,3.0]");
+    assert_eq!(serde_json::from_str::<Pose>(&text).unwrap(), p);
+    // Reading wraps: 4 rad of yaw is 4 - 2 pi.
+    let read: Pose = serde_json::from_str("[0, 0, 0, 0, 0, 4.0]").unwrap();
+    assert!((read.yaw - (4.0 - std::f64::consts::TAU)).abs() < 1e-12);
+}
