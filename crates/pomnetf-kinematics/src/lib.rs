@@ -1,7 +1,22 @@
-//! `pomnetf-kinematics`: the robot side of prehensile manipulation.
-//!
-//! It will hold the URDF robot model (urdf-rs + nalgebra), forward kinematics into a caller's
-//! buffer, the geometric Jacobian, damped-least-squares IK with joint limits, the reachability map
-//! that implements `pomnetf_geometry::Reachability` (IK_r of Eq. 11), robot-scene collision
-//! checks, and the antipodal grasp sampler (SPEC.md §4).
-//! This crate is empty until the kinematics issue lands.
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+pub mod collision;
+pub mod error;
+pub mod fk;
+pub mod grasp;
+pub mod ik;
+pub mod path;
+pub mod reach;
+pub mod robot;
+pub mod urdf;
+
+pub use collision::{Attached, CollisionConfig, Contact};
+pub use error::{Error, Result, UrdfErrorKind};
+pub use fk::{fk_into, jacobian_into, tool_pose};
+pub use grasp::{Grasp, GraspConfig, Gripper};
+pub use ik::{IkConfig, IkOutcome, Residual};
+pub use path::{PathCheck, PathCheckConfig, check_joint_path};
+pub use reach::{ReachConfig, ReachMap};
+pub use robot::{Joint, JointKind, Robot};
+pub use urdf::LoadOptions;

@@ -20,6 +20,9 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 mod field_cmd;
 mod field_render;
+mod grasp_cmd;
+mod grasp_render;
+mod kin_cmd;
 mod plots;
 mod render;
 mod report;
@@ -111,6 +114,12 @@ enum Command {
         #[command(subcommand)]
         command: FieldCommand,
     },
+    /// Forward kinematics: the pose of every link frame of a robot at a configuration.
+    Fk(kin_cmd::FkArgs),
+    /// Inverse kinematics: a configuration putting the tool frame at a target pose.
+    Ik(kin_cmd::IkArgs),
+    /// The reachability map of a robot in a scene (IK_r of Eq. 11): its share and build time.
+    Reach(kin_cmd::ReachArgs),
     /// Scene inspection.
     Scene {
         #[command(subcommand)]
@@ -121,6 +130,8 @@ enum Command {
         #[command(subcommand)]
         command: RenderCommand,
     },
+    /// Scored antipodal grasps of the Panda hand on an object (tcp poses in the object frame).
+    Grasps(grasp_cmd::GraspsArgs),
 }
 
 /// How a mesh file becomes collision geometry.
@@ -173,6 +184,8 @@ enum SceneCommand {
 
 #[derive(Debug, Subcommand)]
 enum RenderCommand {
+    /// Three orthographic views of an object with its best grasps (palm and finger boxes).
+    Grasps(grasp_cmd::RenderGraspsArgs),
     /// Three orthographic views of a scene, with an object drawn at the given poses.
     Scene {
         /// A built-in scene or a scene TOML file.
@@ -233,6 +246,8 @@ fn main() -> ExitCode {
 
 fn run(command: Command) -> anyhow::Result<Value> {
     match command {
+        Command::Grasps(args) => grasp_cmd::run_grasps(&args),
+        Command::Render { command: RenderCommand::Grasps(args) } => grasp_cmd::run_render(&args),
         Command::Speed { scene, object, poses, collision } => {
             speed(&scene, &object, &poses, collision)
         }
@@ -290,6 +305,9 @@ fn run(command: Command) -> anyhow::Result<Value> {
         Command::Field { command: FieldCommand::Query { checkpoint, object, pairs } } => {
             field_cmd::run_query(&checkpoint, &load_object(&object, Collision::Hull)?, &pairs)
         }
+        Command::Fk(args) => kin_cmd::run_fk(&args),
+        Command::Ik(args) => kin_cmd::run_ik(&args),
+        Command::Reach(args) => kin_cmd::run_reach(&args),
         Command::Scene { command: SceneCommand::Show { scene } } => {
             Ok(report::scene_json(&load_scene(&scene)?))
         }

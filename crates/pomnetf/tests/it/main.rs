@@ -5,6 +5,9 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
+mod grasps;
+mod kinematics;
+
 fn pomnetf(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_pomnetf")).args(args).output().expect("the binary runs")
 }

@@ -1,0 +1,2 @@
+pub(crate) mod grasp;
+pub(crate) mod kinematics;

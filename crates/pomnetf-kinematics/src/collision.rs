@@ -1,0 +1,299 @@
+//! Robot collision checks against a scene (parry3d).
+//!
+//! - [`check_frames`]: the robot at given FK frames against the scene's obstacles (through the
+//!   scene's BVH), against itself (the pairs of [`Robot::self_collision_pairs`]), and an
+//!   optional [`Attached`] object (a grasped object moving with the tool) against the obstacles
+//!   and the arm. Returns the first [`Contact`] found, or `None`.
+//! - [`check_q`]: the same at a configuration, with a [`CollisionWorkspace`].
+//!
+//! The hand-object contact is never a collision: the attached object is not checked against
+//! the links rigid with the tool frame (the hand and its fingers), its *touch links*.
+
+use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
+use parry3d_f64::query;
+use parry3d_f64::shape::{Shape, SharedShape};
+use pomnetf_geometry::math::{Isometry3, Real};
+use pomnetf_geometry::{Object, Scene};
+use serde::Deserialize;
+
+use crate::fk::fk_into;
+use crate::robot::Robot;
+
+/// Settings of the collision checks.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CollisionConfig {
+    /// Shapes closer than this count as colliding, meters (0: only overlaps). Default: 0.
+    pub margin: Real,
+    /// Check the robot against itself. Default: true.
+    pub self_collision: bool,
+}
+
+impl Default for CollisionConfig {
+    fn default() -> CollisionConfig {
+        CollisionConfig { margin: 0.0, self_collision: true }
+    }
+}
+
+/// An object held by the tool: it moves with the tool frame.
+#[derive(Debug, Clone, Copy)]
+pub struct Attached<'a> {
+    /// The object.
+    pub object: &'a Object,
+    /// `tool_from_obj`: the object's frame in the tool frame (the inverse of a grasp's
+    /// `obj_from_grasp` when the grasp frame is the tool frame).
+    pub tool_from_obj: Isometry3<Real>,
+}
+
+/// A collision found, by indices (frames of the robot, obstacles of the scene).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Contact {
+    /// A link touches an obstacle.
+    LinkObstacle {
+        /// Frame index of the link.
+        link: usize,
+        /// Index of the obstacle in `Scene::obstacles`.
+        obstacle: usize,
+    },
+    /// Two links touch.
+    SelfCollision {
+        /// Frame index of one link.
+        a: usize,
+        /// Frame index of the other.
+        b: usize,
+    },
+    /// The attached object touches an obstacle.
+    AttachedObstacle {
+        /// Index of the obstacle.
+        obstacle: usize,
+    },
+    /// The attached object touches a link other than its touch links.
+    AttachedLink {
+        /// Frame index of the link.
+        link: usize,
+    },
+}
+
+/// Scratch space of [`check_q`]: one FK buffer.
+#[derive(Debug, Clone)]
+pub struct CollisionWorkspace {
+    frames: Vec<Isometry3<Real>>,
+}
+
+impl CollisionWorkspace {
+    /// A workspace sized for `robot`.
+    pub fn new(robot: &Robot) -> CollisionWorkspace {
+        CollisionWorkspace { frames: vec![Isometry3::identity(); robot.n_frames()] }
+    }
+
+    /// The frames of the last [`check_q`], `base_from_frame`.
+    pub fn frames(&self) -> &[Isometry3<Real>] {
+        &self.frames
+    }
+}
+
+impl Contact {
+    /// The contact in words, with the names of the links and obstacles.
+    pub fn describe(&self, robot: &Robot, scene: &Scene) -> String {
+        let link = |k: usize| robot.frames()[k].name.as_str();
+        let obstacle = |o: usize| scene.obstacles().get(o).map_or("?", |o| o.name.as_str());
+        match *self {
+            Contact::LinkObstacle { link: l, obstacle: o } => {
+                format!("link `{}` touches obstacle `{}`", link(l), obstacle(o))
+            }
+            Contact::SelfCollision { a, b } => {
+                format!("link `{}` touches link `{}`", link(a), link(b))
+            }
+            Contact::AttachedObstacle { obstacle: o } => {
+                format!("the held object touches obstacle `{}`", obstacle(o))
+            }
+            Contact::AttachedLink { link: l } => {
+                format!("the held object touches link `{}`", link(l))
+            }
+        }
+    }
+}
+
+/// The first collision of the robot at configuration `q` (see [`check_frames`]).
+pub fn check_q(
+    robot: &Robot,
+    scene: &Scene,
+    q: &[Real],
+    attached: Option<&Attached<'_>>,
+    cfg: &CollisionConfig,
+    ws: &mut CollisionWorkspace,
+) -> Option<Contact> {
+    fk_into(robot, q, &mut ws.frames);
+    check_frames(robot, scene, &ws.frames, attached, cfg)
+}
+
+/// The first collision of the robot with its links at `frames` (`base_from_frame`, from
+/// [`fk_into`]) in `scene` (which places the base at `world_from_base`): links against
+/// obstacles, then links against links, then the attached object. `None` when free.
+pub fn check_frames(
+    robot: &Robot,
+    scene: &Scene,
+    frames: &[Isometry3<Real>],
+    attached: Option<&Attached<'_>>,
+    cfg: &CollisionConfig,
+) -> Option<Contact> {
+    assert_eq!(frames.len(), robot.n_frames(), "frames from fk_into");
+    let world_from_base = scene.world_from_base;
+    let obstacles = scene.obstacles();
+    if !obstacles.is_empty() {
+        for (link, frame) in robot.frames().iter().enumerate() {
+            if frame.shapes.is_empty() {
+                continue;
+            }
+            let world_from_link = world_from_base * frames[link];
+            for s in &frame.shapes {
+                let pose = world_from_link * s.link_from_shape;
+                let aabb = s.shape.compute_aabb(&pose).loosened(cfg.margin);
+                for leaf in scene.bvh().intersect_aabb(&aabb) {
+                    let o = &obstacles[leaf as usize];
+                    if touches(&pose, &s.shape, &o.world_from_shape, &o.shape, cfg.margin) {
+                        return Some(Contact::LinkObstacle { link, obstacle: leaf as usize });
+                    }
+                }
+            }
+        }
+    }
+    if cfg.self_collision {
+        for &(a, b) in robot.self_collision_pairs() {
+            if links_touch(robot, frames, a, b, cfg.margin) {
+                return Some(Contact::SelfCollision { a, b });
+            }
+        }
+    }
+    if let Some(att) = attached {
+        let tool = robot.tool();
+        let base_from_obj = frames[tool] * att.tool_from_obj;
+        let world_from_obj = world_from_base * base_from_obj;
+        let shape = att.object.collision();
+        let aabb = shape.compute_aabb(&world_from_obj).loosened(cfg.margin);
+        for leaf in scene.bvh().intersect_aabb(&aabb) {
+            let o = &obstacles[leaf as usize];
+            if touches(&world_from_obj, shape, &o.world_from_shape, &o.shape, cfg.margin) {
+                return Some(Contact::AttachedObstacle { obstacle: leaf as usize });
+            }
+        }
+        let tool_body = robot.frames()[tool].body;
+        let obj_aabb = shape.compute_aabb(&base_from_obj).loosened(cfg.margin);
+        for (link, frame) in robot.frames().iter().enumerate() {
+            if frame.body == tool_body || frame.shapes.is_empty() {
+                continue;
+            }
+            for s in &frame.shapes {
+                let pose = frames[link] * s.link_from_shape;
+                if !s.shape.compute_aabb(&pose).intersects(&obj_aabb) {
+                    continue;
+                }
+                if touches(&pose, &s.shape, &base_from_obj, shape, cfg.margin) {
+                    return Some(Contact::AttachedLink { link });
+                }
+            }
+        }
+    }
+    None
+}
+
+/// The first obstacle of `scene` that `shape` at `world_from_shape` touches.
+pub(crate) fn shape_hits_scene(
+    scene: &Scene,
+    world_from_shape: &Isometry3<Real>,
+    shape: &SharedShape,
+    margin: Real,
+) -> Option<usize> {
+    let obstacles = scene.obstacles();
+    let aabb = shape.compute_aabb(world_from_shape).loosened(margin);
+    scene.bvh().intersect_aabb(&aabb).map(|leaf| leaf as usize).find(|&leaf| {
+        let o = &obstacles[leaf];
+        touches(world_from_shape, shape, &o.world_from_shape, &o.shape, margin)
+    })
+}
+
+/// True when some shape of link `a` touches some shape of link `b` (frames in a common frame).
+fn links_touch(
+    robot: &Robot,
+    frames: &[Isometry3<Real>],
+    a: usize,
+    b: usize,
+    margin: Real,
+) -> bool {
+    let fa = &robot.frames()[a];
+    let fb = &robot.frames()[b];
+    for sa in &fa.shapes {
+        let pa = frames[a] * sa.link_from_shape;
+        let aabb_a = sa.shape.compute_aabb(&pa).loosened(margin);
+        for sb in &fb.shapes {
+            let pb = frames[b] * sb.link_from_shape;
+            if !aabb_a.intersects(&sb.shape.compute_aabb(&pb)) {
+                continue;
+            }
+            if touches(&pa, &sa.shape, &pb, &sb.shape, margin) {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// True when the shapes overlap (margin 0) or are closer than `margin`. A pair parry cannot
+/// test counts as touching (conservative); no such pair arises from convex shapes and
+/// compounds of them.
+fn touches(
+    pose_a: &Isometry3<Real>,
+    a: &SharedShape,
+    pose_b: &Isometry3<Real>,
+    b: &SharedShape,
+    margin: Real,
+) -> bool {
+    if margin <= 0.0 {
+        let res = query::intersection_test(pose_a, a.as_ref() as &dyn Shape, pose_b, b.as_ref());
+        debug_assert!(res.is_ok(), "parry tests every pair of convex shapes");
+        return res.unwrap_or(true);
+    }
+    pomnetf_geometry::distance::shapes_signed_distance(pose_a, a, pose_b, b) < margin
+}
+
+/// The self-collision pairs of a robot: links with shapes, of different rigid bodies that are
+/// not adjacent (one joint apart), and that do not touch at the home configuration.
+pub(crate) fn default_self_pairs(robot: &Robot) -> Vec<(usize, usize)> {
+    let frames_data = robot.frames();
+    let mut frames = vec![Isometry3::identity(); robot.n_frames()];
+    fk_into(robot, &robot.home(), &mut frames);
+    let body_parent = |body: usize| frames_data[body].parent.map(|p| frames_data[p].body);
+    let mut res = Vec::new();
+    for a in 0..frames_data.len() {
+        for b in a + 1..frames_data.len() {
+            if frames_data[a].shapes.is_empty() || frames_data[b].shapes.is_empty() {
+                continue;
+            }
+            let (ba, bb) = (frames_data[a].body, frames_data[b].body);
+            if ba == bb || body_parent(ba) == Some(bb) || body_parent(bb) == Some(ba) {
+                continue;
+            }
+            if links_touch(robot, &frames, a, b, 0.0) {
+                continue;
+            }
+            res.push((a, b));
+        }
+    }
+    res
+}
+
+/// The world bounding box of the robot's shapes at `frames` in `scene`.
+pub fn robot_aabb(robot: &Robot, scene: &Scene, frames: &[Isometry3<Real>]) -> Aabb {
+    let mut res = Aabb::new_invalid();
+    for (link, frame) in robot.frames().iter().enumerate() {
+        for s in &frame.shapes {
+            res.merge(
+                &s.shape.compute_aabb(&(scene.world_from_base * frames[link] * s.link_from_shape)),
+            );
+        }
+    }
+    res
+}
+
+#[cfg(test)]
+mod tests;

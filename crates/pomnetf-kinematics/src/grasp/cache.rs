@@ -1,0 +1,189 @@
+//! The grasp cache: one JSON file per object, keyed by the object's geometry, the gripper, the
+//! sampler config and the seed (format in `docs/formats.md`).
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Quaternion, Vector3};
+use pomnetf_geometry::Object;
+use pomnetf_geometry::math::{Isometry3, Point3, Real, Translation3, UnitQuaternion};
+use serde::{Deserialize, Serialize};
+
+use super::{Grasp, GraspConfig, Gripper, sample_grasps_seeded};
+use crate::error::{Error, Result};
+
+/// The cache file's `schema`.
+const SCHEMA: u32 = 1;
+
+/// Bumped whenever the sampler's algorithm changes what it returns, so that old files go stale.
+const SAMPLER_VERSION: u32 = 1;
+
+/// Grasps from [`cached_grasps`](super::cached_grasps), and what happened to the cache file.
+#[derive(Debug, Clone)]
+pub struct CachedGrasps {
+    /// The grasps, best first.
+    pub grasps: Vec<Grasp>,
+    /// The cache file.
+    pub path: PathBuf,
+    /// Whether the file was reused, created or replaced.
+    pub status: CacheStatus,
+}
+
+/// What [`cached_grasps`](super::cached_grasps) did with the cache file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CacheStatus {
+    /// The file's key matched: its grasps were returned, nothing was sampled.
+    Reused,
+    /// There was no file: the grasps were sampled and written.
+    Created,
+    /// The file was for another key (the object, gripper, config or seed changed) or was not
+    /// readable: the grasps were sampled and the file overwritten.
+    Replaced,
+}
+
+/// The key of a cache file: the object's `digest()` and a digest of the gripper, the config,
+/// the seed and the sampler's version, as `<16 hex digits>-<16 hex digits>`.
+pub fn cache_key(object: &Object, gripper: &Gripper, cfg: &GraspConfig, seed: u64) -> String {
+    let settings = format!("sampler {SAMPLER_VERSION}|{gripper:?}|{cfg:?}|seed {seed}");
+    format!("{}-{}", object.digest(), fnv1a_hex(settings.as_bytes()))
+}
+
+/// The cache file of `object` in `cache_dir`: `<name>.grasps.json`, with the characters of the
+/// object's name other than ASCII letters, digits, `-`, `_` and `.` replaced by `_`.
+pub fn cache_path(cache_dir: &Path, object: &Object) -> PathBuf {
+    let name: String = object
+        .name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '_' })
+        .collect();
+    cache_dir.join(format!("{name}.grasps.json"))
+}
+
+/// The cache file.
+#[derive(Debug, Serialize, Deserialize)]
+struct CacheFile {
+    schema: u32,
+    key: String,
+    object: String,
+    object_digest: String,
+    seed: u64,
+    gripper: GripperRecord,
+    config: GraspConfig,
+    grasps: Vec<GraspRecord>,
+}
+
+/// The gripper's numbers, for the reader of a cache file (the key holds their digest).
+#[derive(Debug, Serialize, Deserialize)]
+struct GripperRecord {
+    max_opening: Real,
+    palm_half_extents: [Real; 3],
+    palm_center: [Real; 3],
+    finger_half_extents: [Real; 3],
+    finger_center_z: Real,
+}
+
+/// One grasp, object frame.
+#[derive(Debug, Serialize, Deserialize)]
+struct GraspRecord {
+    position: [Real; 3],
+    quaternion_wxyz: [Real; 4],
+    width: Real,
+    opening: Real,
+    score: Real,
+    contacts: [[Real; 3]; 2],
+    contact_angles: [Real; 2],
+    com_distance: Real,
+}
+
+pub(super) fn load_or_sample(
+    cache_dir: &Path,
+    object: &Object,
+    gripper: &Gripper,
+    cfg: &GraspConfig,
+    seed: u64,
+) -> Result<CachedGrasps> {
+    let path = cache_path(cache_dir, object);
+    let key = cache_key(object, gripper, cfg, seed);
+    let status = match std::fs::read(&path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => CacheStatus::Created,
+        Err(_) => CacheStatus::Replaced,
+        Ok(bytes) => match serde_json::from_slice::<CacheFile>(&bytes) {
+            Ok(file) if file.schema == SCHEMA && file.key == key => {
+                let grasps = file.grasps.iter().map(GraspRecord::to_grasp).collect();
+                return Ok(CachedGrasps { grasps, path, status: CacheStatus::Reused });
+            }
+            _ => CacheStatus::Replaced,
+        },
+    };
+    let grasps = sample_grasps_seeded(object, gripper, cfg, seed);
+    let file = CacheFile {
+        schema: SCHEMA,
+        key,
+        object: object.name.clone(),
+        object_digest: object.digest(),
+        seed,
+        gripper: GripperRecord::of(gripper),
+        config: cfg.clone(),
+        grasps: grasps.iter().map(GraspRecord::of).collect(),
+    };
+    let bytes = serde_json::to_vec(&file).expect("finite numbers serialize");
+    pomnetf_geometry::dataset::write_atomic(&path, &bytes)
+        .map_err(|source| Error::Io { path: path.clone(), source })?;
+    Ok(CachedGrasps { grasps, path, status })
+}
+
+impl GripperRecord {
+    fn of(gripper: &Gripper) -> GripperRecord {
+        let array = |v: &Vector3<Real>| [v.x, v.y, v.z];
+        GripperRecord {
+            max_opening: gripper.max_opening,
+            palm_half_extents: array(&gripper.palm_half_extents),
+            palm_center: array(&gripper.palm_center),
+            finger_half_extents: array(&gripper.finger_half_extents),
+            finger_center_z: gripper.finger_center_z,
+        }
+    }
+}
+
+impl GraspRecord {
+    fn of(grasp: &Grasp) -> GraspRecord {
+        let t = grasp.obj_from_grasp.translation.vector;
+        let q = grasp.obj_from_grasp.rotation;
+        let point = |p: &Point3<Real>| [p.x, p.y, p.z];
+        GraspRecord {
+            position: [t.x, t.y, t.z],
+            quaternion_wxyz: [q.w, q.i, q.j, q.k],
+            width: grasp.width,
+            opening: grasp.opening,
+            score: grasp.score,
+            contacts: [point(&grasp.contacts[0]), point(&grasp.contacts[1])],
+            contact_angles: grasp.contact_angles,
+            com_distance: grasp.com_distance,
+        }
+    }
+
+    fn to_grasp(&self) -> Grasp {
+        let [w, i, j, k] = self.quaternion_wxyz;
+        let [x, y, z] = self.position;
+        // The stored quaternion was a unit one; renormalizing guards against edited files.
+        let rotation = UnitQuaternion::from_quaternion(Quaternion::new(w, i, j, k));
+        Grasp {
+            obj_from_grasp: Isometry3::from_parts(Translation3::new(x, y, z), rotation),
+            width: self.width,
+            opening: self.opening,
+            score: self.score,
+            contacts: self.contacts.map(Point3::from),
+            contact_angles: self.contact_angles,
+            com_distance: self.com_distance,
+        }
+    }
+}
+
+/// FNV-1a of `bytes` as 16 hex digits (the hash `Object::digest` uses).
+fn fnv1a_hex(bytes: &[u8]) -> String {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        hash ^= u64::from(*b);
+        hash = hash.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{hash:016x}")
+}

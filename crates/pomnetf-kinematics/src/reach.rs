@@ -1,0 +1,612 @@
+//! The reachability map: IK_r of Eq. 11 as a voxel grid over a scene's workspace.
+//!
+//! - [`ReachMap::build`]: marks each node of a grid over `Scene::workspace` (spacing at most
+//!   `resolution`, nodes on the workspace's faces) where the tool frame, placed at the node
+//!   with one of a fixed set of approach directions, has an IK solution whose arm is
+//!   collision-free in the scene. Rows of the grid run in parallel (rayon); each row
+//!   warm-starts every direction's IK from the previous node, so the map is the same whatever
+//!   the thread count.
+//! - [`ReachMap::load_or_build`]: the same through an on-disk cache keyed by the robot's
+//!   digest, the scene's digest, the resolution and the other settings; a stale or unreadable
+//!   cache is rebuilt and replaced atomically.
+//! - [`ReachMap`] implements [`Reachability`]: the nearest node's value or the trilinear
+//!   interpolation of the eight around a position ([`Lookup`]), 0 outside the grid. The object's
+//!   orientation is not looked at: the map holds positions of the object's center.
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use parry3d_f64::shape::SharedShape;
+use pomnetf_geometry::math::{
+    Isometry3, Point3, Real, Rotation3, Translation3, UnitQuaternion, Vector3,
+};
+use pomnetf_geometry::{Pose, Reachability, Scene};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::collision::{CollisionConfig, CollisionWorkspace, check_q, shape_hits_scene};
+use crate::error::{Error, Result};
+use crate::fk::fk;
+use crate::ik::{IkConfig, IkWorkspace, solve_with};
+use crate::robot::{Robot, digest_hex};
+
+/// The first line of a cache file.
+const MAGIC: &str = "pomnetf-reach 1";
+
+/// Settings of a reachability map.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ReachConfig {
+    /// Largest spacing of the grid's nodes, meters. Default: 0.02.
+    pub resolution: Real,
+    /// Number of approach directions: 6 (faces of a cube), 14 (faces and corners), 18 (faces
+    /// and edges) or 26 (all three). Default: 26.
+    pub directions: usize,
+    /// Random restarts per direction when the warm starts fail. Default: 2.
+    pub restarts: usize,
+    /// IK tolerances and iterations (its `restarts` is not used; its `seed` seeds each row).
+    /// Default: `IkConfig::default()` with 60 iterations per attempt.
+    pub ik: IkConfig,
+    /// The arm's collision checks against the scene. Default: `CollisionConfig::default()`.
+    pub collision: CollisionConfig,
+    /// How positions between nodes are looked up. Default: trilinear.
+    pub lookup: Lookup,
+}
+
+impl Default for ReachConfig {
+    fn default() -> ReachConfig {
+        ReachConfig {
+            resolution: 0.02,
+            directions: 26,
+            restarts: 2,
+            ik: IkConfig { max_iterations: 60, ..IkConfig::default() },
+            collision: CollisionConfig::default(),
+            lookup: Lookup::Trilinear,
+        }
+    }
+}
+
+/// How a [`ReachMap`] answers between nodes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Lookup {
+    /// The value of the nearest node (0 or 1).
+    Nearest,
+    /// The trilinear interpolation of the eight nodes around the position, in [0, 1].
+    Trilinear,
+}
+
+/// IK_r over a scene's workspace: one value (0 or 1) per node of a regular grid.
+#[derive(Debug, Clone)]
+pub struct ReachMap {
+    /// How lookups between nodes are answered.
+    pub lookup: Lookup,
+    min: Point3<Real>,
+    step: Vector3<Real>,
+    dims: [usize; 3],
+    values: Vec<u8>,
+    key: CacheKey,
+    build_seconds: f64,
+}
+
+/// What a map was built from; a cache is valid when its key equals the wanted one.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CacheKey {
+    /// The robot's name.
+    pub robot: String,
+    /// [`Robot::digest`].
+    pub robot_digest: String,
+    /// The scene's name.
+    pub scene: String,
+    /// `Scene::digest`.
+    pub scene_digest: String,
+    /// [`ReachConfig::resolution`], meters.
+    pub resolution: Real,
+    /// A digest of the other settings that change the values.
+    pub config_digest: String,
+}
+
+/// What [`ReachMap::load_or_build`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CacheStatus {
+    /// The cache file was valid and read.
+    Hit,
+    /// There was no cache file; the map was built and written.
+    Built,
+    /// The cache file was stale or unreadable; the map was rebuilt and the file replaced.
+    Rebuilt {
+        /// What differed (`robot`, `scene`, `resolution`, `settings`) or why it was unreadable.
+        reason: String,
+    },
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Header {
+    key: CacheKey,
+    min: [Real; 3],
+    step: [Real; 3],
+    dims: [usize; 3],
+    reachable_share: Real,
+    build_seconds: f64,
+}
+
+impl ReachMap {
+    /// Builds the map of `robot` in `scene` (see the module docs); `progress` shows a bar on
+    /// stderr when it is a terminal.
+    pub fn build(
+        robot: &Robot,
+        scene: &Scene,
+        cfg: &ReachConfig,
+        progress: bool,
+    ) -> Result<ReachMap> {
+        check_config(cfg)?;
+        let started = Instant::now();
+        let ws = &scene.workspace;
+        let extent = ws.maxs - ws.mins;
+        let mut dims = [0usize; 3];
+        let mut step = Vector3::zeros();
+        for a in 0..3 {
+            dims[a] = ((extent[a] / cfg.resolution - 1e-9).ceil().max(0.0) as usize + 1).max(2);
+            // A flat workspace still gets two layers of nodes, one resolution apart.
+            step[a] =
+                if extent[a] > 0.0 { extent[a] / (dims[a] - 1) as Real } else { cfg.resolution };
+        }
+        let rotations = approach_rotations(cfg.directions);
+        let base_from_world = scene.world_from_base.inverse();
+        let rows = dims[1] * dims[2];
+        let bar = if progress { ProgressBar::new(rows as u64) } else { ProgressBar::hidden() };
+        bar.set_style(
+            ProgressStyle::with_template("reach map {bar:40} {pos}/{len} rows, {eta} left")
+                .expect("a valid template"),
+        );
+        let (tool_body, wrist) = tool_body_and_wrist(robot);
+        let ctx = RowCtx {
+            robot,
+            scene,
+            cfg,
+            rotations: &rotations,
+            base_from_world,
+            min: ws.mins,
+            step,
+            tool_body,
+            wrist,
+        };
+        let mut values = vec![0u8; dims[0] * rows];
+        values.par_chunks_mut(dims[0]).enumerate().for_each(|(row, out)| {
+            ctx.row(row, dims[1], out);
+            bar.inc(1);
+        });
+        bar.finish_and_clear();
+        Ok(ReachMap {
+            lookup: cfg.lookup,
+            min: ws.mins,
+            step,
+            dims,
+            values,
+            key: cache_key(robot, scene, cfg),
+            build_seconds: started.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// The map from the cache file for this robot and scene in `cache_dir`, or built (and
+    /// written there atomically) when the file is missing, stale or unreadable.
+    pub fn load_or_build(
+        robot: &Robot,
+        scene: &Scene,
+        cfg: &ReachConfig,
+        cache_dir: &Path,
+        progress: bool,
+    ) -> Result<(ReachMap, CacheStatus)> {
+        check_config(cfg)?;
+        let path = ReachMap::cache_path(robot, scene, cache_dir);
+        let wanted = cache_key(robot, scene, cfg);
+        let status = if path.exists() {
+            match ReachMap::read(&path) {
+                Ok(mut map) if map.key == wanted => {
+                    map.lookup = cfg.lookup;
+                    return Ok((map, CacheStatus::Hit));
+                }
+                Ok(map) => CacheStatus::Rebuilt { reason: stale_reason(&map.key, &wanted) },
+                Err(e) => CacheStatus::Rebuilt { reason: format!("unreadable: {e}") },
+            }
+        } else {
+            CacheStatus::Built
+        };
+        let map = ReachMap::build(robot, scene, cfg, progress)?;
+        map.write(&path)?;
+        Ok((map, status))
+    }
+
+    /// The cache file of a robot and scene in `cache_dir`: `reach-<scene>-<robot>.bin`.
+    pub fn cache_path(robot: &Robot, scene: &Scene, cache_dir: &Path) -> PathBuf {
+        let clean = |s: &str| -> String {
+            s.chars()
+                .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+                .collect()
+        };
+        cache_dir.join(format!("reach-{}-{}.bin", clean(&scene.name), clean(robot.name())))
+    }
+
+    /// Writes the map (atomically: a temporary file in the same folder, renamed).
+    pub fn write(&self, path: &Path) -> Result<()> {
+        let header = Header {
+            key: self.key.clone(),
+            min: self.min.coords.into(),
+            step: self.step.into(),
+            dims: self.dims,
+            reachable_share: self.reachable_share(),
+            build_seconds: self.build_seconds,
+        };
+        let mut bytes = Vec::with_capacity(self.values.len() + 512);
+        writeln!(bytes, "{MAGIC}").expect("writing to memory");
+        serde_json::to_writer(&mut bytes, &header).expect("the header serializes");
+        bytes.push(b'\n');
+        bytes.extend_from_slice(&self.values);
+        pomnetf_geometry::dataset::write_atomic(path, &bytes)
+            .map_err(|source| Error::Io { path: path.to_path_buf(), source })
+    }
+
+    /// Reads a map written by [`ReachMap::write`].
+    pub fn read(path: &Path) -> Result<ReachMap> {
+        let bytes =
+            std::fs::read(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        let bad = |reason: String| Error::Cache { path: path.to_path_buf(), reason };
+        let mut lines = bytes.splitn(3, |&b| b == b'\n');
+        if lines.next() != Some(MAGIC.as_bytes()) {
+            return Err(bad(format!("not a reachability map (expected the line `{MAGIC}`)")));
+        }
+        let header: Header = serde_json::from_slice(lines.next().unwrap_or_default())
+            .map_err(|e| bad(format!("bad header: {e}")))?;
+        let values = lines.next().unwrap_or_default().to_vec();
+        let n = header.dims.iter().product::<usize>();
+        if values.len() != n || header.dims.iter().any(|&d| d < 2) {
+            return Err(bad(format!("{} values for a {:?} grid", values.len(), header.dims)));
+        }
+        if values.iter().any(|&v| v > 1) {
+            return Err(bad("values other than 0 and 1".into()));
+        }
+        Ok(ReachMap {
+            lookup: Lookup::Trilinear,
+            min: Point3::from(header.min),
+            step: Vector3::from(header.step),
+            dims: header.dims,
+            values,
+            key: header.key,
+            build_seconds: header.build_seconds,
+        })
+    }
+
+    /// IK_r at a world position: 0 outside the grid.
+    pub fn value_at(&self, p: &Point3<Real>) -> Real {
+        let t = (p - self.min).component_div(&self.step);
+        let eps = 1e-9;
+        for a in 0..3 {
+            if !(t[a] >= -eps && t[a] <= (self.dims[a] - 1) as Real + eps) {
+                return 0.0;
+            }
+        }
+        match self.lookup {
+            Lookup::Nearest => {
+                let i = |a: usize| (t[a].round().max(0.0) as usize).min(self.dims[a] - 1);
+                Real::from(self.values[self.index(i(0), i(1), i(2))])
+            }
+            Lookup::Trilinear => {
+                let mut base = [0usize; 3];
+                let mut frac = [0.0; 3];
+                for a in 0..3 {
+                    let i0 = (t[a].floor().max(0.0) as usize).min(self.dims[a] - 2);
+                    base[a] = i0;
+                    frac[a] = (t[a] - i0 as Real).clamp(0.0, 1.0);
+                }
+                let mut res = 0.0;
+                for corner in 0..8 {
+                    let (di, dj, dk) = (corner & 1, (corner >> 1) & 1, (corner >> 2) & 1);
+                    let w = [di, dj, dk]
+                        .iter()
+                        .zip(&frac)
+                        .map(|(&d, &f)| if d == 1 { f } else { 1.0 - f })
+                        .product::<Real>();
+                    if w > 0.0 {
+                        res += w * Real::from(
+                            self.values[self.index(base[0] + di, base[1] + dj, base[2] + dk)],
+                        );
+                    }
+                }
+                res
+            }
+        }
+    }
+
+    /// The share of nodes marked reachable, in [0, 1].
+    pub fn reachable_share(&self) -> Real {
+        self.values.iter().filter(|&&v| v == 1).count() as Real / self.values.len() as Real
+    }
+
+    /// Nodes per axis.
+    pub fn dims(&self) -> [usize; 3] {
+        self.dims
+    }
+
+    /// The node spacing per axis, meters (at most the resolution).
+    pub fn step(&self) -> Vector3<Real> {
+        self.step
+    }
+
+    /// The world position of node (0, 0, 0): the workspace's minimum corner.
+    pub fn min(&self) -> Point3<Real> {
+        self.min
+    }
+
+    /// The value of node `(i, j, k)` (0 or 1).
+    pub fn node(&self, i: usize, j: usize, k: usize) -> u8 {
+        self.values[self.index(i, j, k)]
+    }
+
+    /// The world position of node `(i, j, k)`.
+    pub fn node_position(&self, i: usize, j: usize, k: usize) -> Point3<Real> {
+        self.min + Vector3::new(i as Real, j as Real, k as Real).component_mul(&self.step)
+    }
+
+    /// What the map was built from.
+    pub fn key(&self) -> &CacheKey {
+        &self.key
+    }
+
+    /// How long the build took, seconds (as recorded when built).
+    pub fn build_seconds(&self) -> f64 {
+        self.build_seconds
+    }
+
+    fn index(&self, i: usize, j: usize, k: usize) -> usize {
+        i + self.dims[0] * (j + self.dims[1] * k)
+    }
+}
+
+impl Reachability for ReachMap {
+    fn reachability_batch(&self, poses: &[Pose], out: &mut [Real]) {
+        assert_eq!(poses.len(), out.len(), "one output per pose");
+        for (pose, r) in poses.iter().zip(out) {
+            *r = self.value_at(&Point3::new(pose.x, pose.y, pose.z));
+        }
+    }
+}
+
+/// The tool orientations (`world_from_tool` rotations) of the approach directions: the tool's
+/// z axis (approach, out of the palm) along each direction, its y axis (the fingers' closing
+/// axis) horizontal. Faces of a cube first (from above first), then edges, then corners.
+pub fn approach_rotations(n: usize) -> Vec<UnitQuaternion<Real>> {
+    let faces = [[0, 0, -1], [1, 0, 0], [0, 1, 0], [0, -1, 0], [-1, 0, 0], [0, 0, 1]];
+    let mut edges = Vec::new();
+    let mut corners = Vec::new();
+    for x in -1i32..=1 {
+        for y in -1i32..=1 {
+            for z in -1i32..=1 {
+                match x.abs() + y.abs() + z.abs() {
+                    2 => edges.push([x, y, z]),
+                    3 => corners.push([x, y, z]),
+                    _ => {}
+                }
+            }
+        }
+    }
+    // Downward-pointing ones first: approaching from above is the common grasp.
+    edges.sort_by_key(|d| d[2]);
+    corners.sort_by_key(|d| d[2]);
+    let mut dirs: Vec<[i32; 3]> = faces.to_vec();
+    match n {
+        6 => {}
+        14 => dirs.extend(corners),
+        18 => dirs.extend(edges),
+        _ => {
+            dirs.extend(edges);
+            dirs.extend(corners);
+        }
+    }
+    dirs.iter()
+        .map(|d| {
+            let z = Vector3::new(d[0] as Real, d[1] as Real, d[2] as Real).normalize();
+            let up = Vector3::z();
+            let y = if z.cross(&up).norm() > 1e-9 {
+                z.cross(&up).normalize()
+            } else if z.z < 0.0 {
+                -Vector3::y()
+            } else {
+                Vector3::y()
+            };
+            let x = y.cross(&z);
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_basis_unchecked(&[x, y, z]))
+        })
+        .collect()
+}
+
+/// What every row of a build shares.
+struct RowCtx<'a> {
+    robot: &'a Robot,
+    scene: &'a Scene,
+    cfg: &'a ReachConfig,
+    rotations: &'a [UnitQuaternion<Real>],
+    base_from_world: Isometry3<Real>,
+    min: Point3<Real>,
+    step: Vector3<Real>,
+    /// The shapes rigid with the tool, `(tool_from_shape, shape)`: where one of them collides
+    /// for a direction, no configuration can place the tool there.
+    tool_body: PosedShapes,
+    /// The last chain joint's frame origin in the tool frame, and a bound on its distance from
+    /// [`Robot::reach_center`].
+    wrist: (Point3<Real>, Real),
+}
+
+impl RowCtx<'_> {
+    /// Fills the values of row `row` (fixed j, k; i from 0 to nx - 1).
+    fn row(&self, row: usize, ny: usize, out: &mut [u8]) {
+        let robot = self.robot;
+        let n = robot.dof();
+        let n_dirs = self.rotations.len();
+        let (j, k) = (row % ny, row / ny);
+        let mut rng = ChaCha8Rng::seed_from_u64(
+            self.cfg.ik.seed ^ (row as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
+        );
+        let mut ik_ws = IkWorkspace::new(robot);
+        let mut col_ws = CollisionWorkspace::new(robot);
+        let ik_cfg = IkConfig { restarts: 0, ..self.cfg.ik.clone() };
+        let home = robot.home();
+        let center = robot.reach_center();
+        let mut prev: Vec<Option<Vec<Real>>> = vec![None; n_dirs];
+        let mut last: Option<Vec<Real>> = None;
+        let mut first_dir = 0;
+        let mut q = vec![0.0; n];
+        let mut seed = vec![0.0; n];
+        let mut possible = vec![false; n_dirs];
+        for (i, value) in out.iter_mut().enumerate() {
+            *value = 0;
+            let p =
+                self.min + Vector3::new(i as Real, j as Real, k as Real).component_mul(&self.step);
+            let p_base = self.base_from_world * p;
+            if (p_base.coords - center).norm() > robot.reach_bound() {
+                continue;
+            }
+            // Directions whose hand would be in an obstacle, or whose wrist is out of reach,
+            // need no IK.
+            for (d, ok) in possible.iter_mut().enumerate() {
+                let world_from_tool =
+                    Isometry3::from_parts(Translation3::from(p.coords), self.rotations[d]);
+                let wrist = self.base_from_world * (world_from_tool * self.wrist.0);
+                *ok = (wrist.coords - center).norm() <= self.wrist.1
+                    && self.tool_body.iter().all(|(tool_from_shape, shape)| {
+                        let pose = world_from_tool * tool_from_shape;
+                        shape_hits_scene(self.scene, &pose, shape, self.cfg.collision.margin)
+                            .is_none()
+                    });
+            }
+            let order: Vec<usize> = std::iter::once(first_dir)
+                .chain((0..n_dirs).filter(|&d| d != first_dir))
+                .filter(|&d| possible[d])
+                .collect();
+            let mut attempt = |d: usize, seed: &[Real], q: &mut [Real], rng: &mut ChaCha8Rng| {
+                let target = Isometry3::from_parts(
+                    Translation3::from(p_base.coords),
+                    self.base_from_world.rotation * self.rotations[d],
+                );
+                solve_with(robot, &target, seed, &ik_cfg, rng, &mut ik_ws, q).solved
+                    && check_q(robot, self.scene, q, None, &self.cfg.collision, &mut col_ws)
+                        .is_none()
+            };
+            // Warm starts first: each direction from its own previous solution; then cold
+            // starts: the row's last solution, home, then random configurations.
+            let mut found = order
+                .iter()
+                .copied()
+                .find(|&d| prev[d].as_ref().is_some_and(|w| attempt(d, w, &mut q, &mut rng)));
+            if found.is_none() {
+                'dirs: for &d in &order {
+                    for k in 0..self.cfg.restarts + 2 {
+                        match (k, &last) {
+                            (0, Some(l)) => seed.copy_from_slice(l),
+                            (0, None) => continue,
+                            (1, _) => seed.copy_from_slice(&home),
+                            _ => robot.random_q_into(&mut rng, &mut seed),
+                        }
+                        if attempt(d, &seed, &mut q, &mut rng) {
+                            found = Some(d);
+                            break 'dirs;
+                        }
+                    }
+                }
+            }
+            if let Some(d) = found {
+                *value = 1;
+                first_dir = d;
+                prev[d] = Some(q.clone());
+                last = Some(q.clone());
+            }
+        }
+    }
+}
+
+/// Shapes posed in a frame: `(frame_from_shape, shape)`.
+type PosedShapes = Vec<(Isometry3<Real>, SharedShape)>;
+
+/// The shapes rigid with the tool, in the tool frame, and the wrist (the last chain joint's
+/// frame origin) in the tool frame with the bound on its distance from the reach center.
+fn tool_body_and_wrist(robot: &Robot) -> (PosedShapes, (Point3<Real>, Real)) {
+    let frames = fk(robot, &robot.home());
+    let tool = robot.tool();
+    let tool_from_base = frames[tool].inverse();
+    let tool_body = robot.frames()[tool].body;
+    let mut shapes = Vec::new();
+    for (k, frame) in robot.frames().iter().enumerate() {
+        if frame.body == tool_body {
+            for s in &frame.shapes {
+                shapes.push((tool_from_base * frames[k] * s.link_from_shape, s.shape.clone()));
+            }
+        }
+    }
+    let Some(last) = robot.joints().last() else {
+        return (shapes, (Point3::origin(), Real::INFINITY));
+    };
+    // The offsets from the wrist to the tool are rigid: the wrist's bound is the tool's less them.
+    let chain = robot.chain();
+    let at = chain.iter().position(|&k| k == last.frame).expect("joint frames are on the chain");
+    let beyond: Real = chain[at + 1..]
+        .iter()
+        .map(|&k| robot.frames()[k].parent_from_origin.translation.vector.norm())
+        .sum();
+    let wrist = Point3::from((tool_from_base * frames[last.frame]).translation.vector);
+    (shapes, (wrist, robot.reach_bound() - beyond + 1e-9))
+}
+
+fn check_config(cfg: &ReachConfig) -> Result<()> {
+    crate::ik::check_config(&cfg.ik)?;
+    if !(cfg.resolution.is_finite() && cfg.resolution > 0.0) {
+        return Err(Error::InvalidValue {
+            what: "reach.resolution".into(),
+            value: cfg.resolution,
+            reason: "must be a positive length in meters".into(),
+        });
+    }
+    if ![6, 14, 18, 26].contains(&cfg.directions) {
+        return Err(Error::InvalidValue {
+            what: "reach.directions".into(),
+            value: cfg.directions as f64,
+            reason: "must be 6, 14, 18 or 26".into(),
+        });
+    }
+    Ok(())
+}
+
+fn cache_key(robot: &Robot, scene: &Scene, cfg: &ReachConfig) -> CacheKey {
+    let settings = format!("{}|{}|{:?}|{:?}", cfg.directions, cfg.restarts, cfg.ik, cfg.collision);
+    CacheKey {
+        robot: robot.name().to_string(),
+        robot_digest: robot.digest().to_string(),
+        scene: scene.name.clone(),
+        scene_digest: scene.digest(),
+        resolution: cfg.resolution,
+        config_digest: digest_hex(settings.as_bytes()),
+    }
+}
+
+fn stale_reason(found: &CacheKey, wanted: &CacheKey) -> String {
+    let mut changed = Vec::new();
+    if found.robot != wanted.robot || found.robot_digest != wanted.robot_digest {
+        changed.push("robot");
+    }
+    if found.scene != wanted.scene || found.scene_digest != wanted.scene_digest {
+        changed.push("scene");
+    }
+    if found.resolution != wanted.resolution {
+        changed.push("resolution");
+    }
+    if found.config_digest != wanted.config_digest {
+        changed.push("settings");
+    }
+    format!("{} changed", changed.join(", "))
+}
+
+#[cfg(test)]
+mod tests;

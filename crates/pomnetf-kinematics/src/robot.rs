@@ -1,0 +1,483 @@
+//! The robot model: a tree of frames from a base link, the chain of movable joints from the base
+//! to the tool frame, and the collision shapes of each link.
+//!
+//! A [`Robot`] is built by the URDF loader ([`crate::urdf`]) and is immutable afterwards: its
+//! frames are stored as a flat array in topological order (a frame's parent comes before it),
+//! each with its fixed `parent_from_origin` transform and, for frames moved by a chain joint,
+//! the joint's axis, so that forward kinematics ([`crate::fk`]) is one pass over the array.
+//!
+//! Joints off the chain (a gripper's fingers) are *held*: their values are constants of the
+//! model (by default 0 clamped into their limits; [`Robot::with_held_joint`] changes them), so
+//! the configuration `q` holds the chain joints only, in order from the base to the tool.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::Unit;
+use parry3d_f64::shape::SharedShape;
+use pomnetf_geometry::Primitive;
+use pomnetf_geometry::math::{Isometry3, Real, Translation3, UnitQuaternion, Vector3};
+use rand::Rng;
+
+use crate::error::{Error, Result};
+
+/// A serial robot: frames, chain joints, collision shapes.
+#[derive(Debug, Clone)]
+pub struct Robot {
+    name: String,
+    source: PathBuf,
+    frames: Vec<Frame>,
+    joints: Vec<Joint>,
+    held: Vec<HeldJoint>,
+    chain: Vec<usize>,
+    tool: usize,
+    self_pairs: Vec<(usize, usize)>,
+    reach_bound: Real,
+    digest: String,
+}
+
+/// One frame of the model: a URDF link, placed relative to its parent frame.
+#[derive(Debug, Clone)]
+pub struct Frame {
+    /// The link's name.
+    pub name: String,
+    /// Index of the parent frame; `None` for the base (frame 0).
+    pub parent: Option<usize>,
+    /// The URDF joint that connects the frame to its parent; `None` for the base.
+    pub joint_name: Option<String>,
+    /// `parent_from_origin`: the joint's origin, and for a held joint its held motion too.
+    pub parent_from_origin: Isometry3<Real>,
+    /// Index into [`Robot::joints`] of the chain joint that moves this frame, if any.
+    pub joint: Option<usize>,
+    /// Index of the rigid body the frame belongs to: the nearest frame at or above it that a
+    /// chain joint moves, or 0 (the base). Frames of one body never move relative to each other.
+    pub body: usize,
+    /// The link's collision shapes, in the link frame.
+    pub shapes: Vec<LinkShape>,
+}
+
+/// A movable joint on the chain from the base to the tool: one coordinate of `q`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joint {
+    /// The joint's name in the URDF.
+    pub name: String,
+    /// Revolute, continuous or prismatic.
+    pub kind: JointKind,
+    /// The motion axis, unit, in the frame the joint moves (= the URDF joint frame).
+    pub axis: Unit<Vector3<Real>>,
+    /// Lower limit, radians (revolute) or meters (prismatic); `-inf` for a continuous joint.
+    pub lower: Real,
+    /// Upper limit, radians or meters; `+inf` for a continuous joint.
+    pub upper: Real,
+    /// Velocity limit from the URDF, rad/s or m/s; `+inf` when the file gives none.
+    pub velocity: Real,
+    /// Index of the frame the joint moves.
+    pub frame: usize,
+}
+
+/// The kinds of chain joints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointKind {
+    /// Rotation about the axis between two limits.
+    Revolute,
+    /// Rotation about the axis without limits.
+    Continuous,
+    /// Translation along the axis between two limits.
+    Prismatic,
+}
+
+/// A collision shape of a link.
+#[derive(Debug, Clone)]
+pub struct LinkShape {
+    /// `link_from_shape`: where `shape` sits in the link frame (parry's axis convention
+    /// already applied, so this differs from the URDF origin for cylinders).
+    pub link_from_shape: Isometry3<Real>,
+    /// The solid, convex collision shape.
+    pub shape: SharedShape,
+    /// What the URDF gave.
+    pub source: ShapeSource,
+}
+
+/// Where a link shape came from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ShapeSource {
+    /// A URDF primitive: box, cylinder, sphere or capsule (`Primitive` axes along local z).
+    Primitive(Primitive),
+    /// The convex hull of a mesh file's vertices.
+    MeshHull {
+        /// The resolved mesh file.
+        path: PathBuf,
+        /// The scale applied to the file's coordinates along x, y, z (unitless; default 1).
+        scale: [Real; 3],
+        /// Number of vertices of the hull.
+        hull_vertices: usize,
+    },
+}
+
+/// A joint off the chain, held at a fixed value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeldJoint {
+    /// The joint's name in the URDF.
+    pub name: String,
+    /// Revolute, continuous or prismatic.
+    pub kind: JointKind,
+    /// The motion axis, unit, in the frame the joint moves.
+    pub axis: Unit<Vector3<Real>>,
+    /// Lower limit, radians or meters.
+    pub lower: Real,
+    /// Upper limit, radians or meters.
+    pub upper: Real,
+    /// The held value, radians or meters. Default: 0 clamped into the limits.
+    pub value: Real,
+    /// For a URDF `<mimic>`: the index of the mimicked held joint in [`Robot::held_joints`],
+    /// the multiplier (unitless) and the offset (radians or meters): `value = multiplier *
+    /// mimicked + offset`. `None` without `<mimic>`.
+    pub mimic: Option<(usize, Real, Real)>,
+    /// The joint's origin in its parent frame.
+    pub parent_from_origin: Isometry3<Real>,
+    /// Index of the frame the joint moves.
+    pub frame: usize,
+}
+
+/// The parts the loader hands over; [`Robot::from_parts`] checks and completes them.
+#[derive(Debug, Clone)]
+pub(crate) struct RobotParts {
+    pub(crate) name: String,
+    pub(crate) source: PathBuf,
+    pub(crate) frames: Vec<Frame>,
+    pub(crate) joints: Vec<Joint>,
+    pub(crate) held: Vec<HeldJoint>,
+    pub(crate) tool: usize,
+    pub(crate) digest_text: String,
+}
+
+impl JointKind {
+    /// The URDF name of the kind.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            JointKind::Revolute => "revolute",
+            JointKind::Continuous => "continuous",
+            JointKind::Prismatic => "prismatic",
+        }
+    }
+
+    /// The motion of a joint of this kind by `value` about or along `axis`.
+    #[inline]
+    pub fn motion(&self, axis: &Unit<Vector3<Real>>, value: Real) -> Isometry3<Real> {
+        match self {
+            JointKind::Revolute | JointKind::Continuous => Isometry3::from_parts(
+                Translation3::identity(),
+                UnitQuaternion::from_axis_angle(axis, value),
+            ),
+            JointKind::Prismatic => Isometry3::from_parts(
+                Translation3::from(axis.into_inner() * value),
+                UnitQuaternion::identity(),
+            ),
+        }
+    }
+}
+
+impl Robot {
+    /// Checks the parts and computes the derived data (rigid bodies, self-collision pairs,
+    /// reach bound, digest).
+    pub(crate) fn from_parts(parts: RobotParts) -> Robot {
+        let RobotParts { name, source, mut frames, joints, held, tool, digest_text } = parts;
+        debug_assert!(frames[0].parent.is_none());
+        for k in 0..frames.len() {
+            debug_assert!(frames[k].parent.is_none_or(|p| p < k), "frames in topological order");
+            frames[k].body = match (frames[k].joint, frames[k].parent) {
+                (Some(_), _) | (None, None) => k,
+                (None, Some(p)) => frames[p].body,
+            };
+        }
+        let mut chain = vec![tool];
+        while let Some(p) = frames[*chain.last().expect("not empty")].parent {
+            chain.push(p);
+        }
+        chain.reverse();
+        let reach_bound = reach_bound(&frames, &joints, &chain);
+        let digest = digest_hex(digest_text.as_bytes());
+        let mut robot = Robot {
+            name,
+            source,
+            frames,
+            joints,
+            held,
+            chain,
+            tool,
+            self_pairs: Vec::new(),
+            reach_bound,
+            digest,
+        };
+        robot.self_pairs = crate::collision::default_self_pairs(&robot);
+        robot
+    }
+
+    /// The robot's name (the URDF `<robot name>`).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Where the robot came from: the URDF file, or `builtin:<name>`.
+    pub fn source(&self) -> &Path {
+        &self.source
+    }
+
+    /// The frames in topological order; frame 0 is the base link.
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// The number of frames (the length of an FK buffer).
+    pub fn n_frames(&self) -> usize {
+        self.frames.len()
+    }
+
+    /// The chain joints, in the order of `q` (from the base to the tool).
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// The number of chain joints: the length of `q`.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The joints off the chain with their held values.
+    pub fn held_joints(&self) -> &[HeldJoint] {
+        &self.held
+    }
+
+    /// The index of the tool frame.
+    pub fn tool(&self) -> usize {
+        self.tool
+    }
+
+    /// The tool frame's name.
+    pub fn tool_name(&self) -> &str {
+        &self.frames[self.tool].name
+    }
+
+    /// The base link's name.
+    pub fn base_name(&self) -> &str {
+        &self.frames[0].name
+    }
+
+    /// The frame indices from the base (0) to the tool, in order.
+    pub fn chain(&self) -> &[usize] {
+        &self.chain
+    }
+
+    /// The index of the frame named `name`.
+    pub fn frame_index(&self, name: &str) -> Option<usize> {
+        self.frames.iter().position(|f| f.name == name)
+    }
+
+    /// The frame pairs `(a, b)`, `a < b`, checked for self-collision: links of different,
+    /// non-adjacent rigid bodies that do not touch at the home configuration.
+    pub fn self_collision_pairs(&self) -> &[(usize, usize)] {
+        &self.self_pairs
+    }
+
+    /// An upper bound on the distance from the first chain joint's frame origin to the tool
+    /// frame's origin over all configurations, meters (the sum of the chain's link offsets
+    /// and prismatic travels).
+    pub fn reach_bound(&self) -> Real {
+        self.reach_bound
+    }
+
+    /// The origin of the first frame moved by a chain joint, in the base frame (the point
+    /// [`Robot::reach_bound`] is measured from). The base origin when the chain has no joint.
+    pub fn reach_center(&self) -> Vector3<Real> {
+        let mut pose = Isometry3::identity();
+        for &k in &self.chain[1..] {
+            pose *= self.frames[k].parent_from_origin;
+            if self.frames[k].joint.is_some() {
+                break;
+            }
+        }
+        pose.translation.vector
+    }
+
+    /// A digest of the kinematic and collision model (frames, origins, axes, limits, held
+    /// values, shapes), as 16 hex digits. Caches compare it to tell a stale artefact.
+    pub fn digest(&self) -> &str {
+        &self.digest
+    }
+
+    /// The home configuration: each joint at the middle of its limits (0 for a continuous
+    /// joint or one with an infinite limit).
+    pub fn home(&self) -> Vec<Real> {
+        self.joints
+            .iter()
+            .map(|j| {
+                if j.lower.is_finite() && j.upper.is_finite() {
+                    (j.lower + j.upper) / 2.0
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
+
+    /// Checks that `q` has one finite value per chain joint (the limits are not checked; see
+    /// [`Robot::check_q_within_limits`]).
+    pub fn check_q(&self, q: &[Real]) -> Result<()> {
+        if q.len() != self.dof() {
+            return Err(Error::JointCount {
+                robot: self.name.clone(),
+                expected: self.dof(),
+                got: q.len(),
+                joints: self.joints.iter().map(|j| j.name.as_str()).collect::<Vec<_>>().join(", "),
+            });
+        }
+        for (i, (value, joint)) in q.iter().zip(&self.joints).enumerate() {
+            if !value.is_finite() {
+                return Err(Error::InvalidValue {
+                    what: format!("q[{i}] ({})", joint.name),
+                    value: *value,
+                    reason: "every joint value must be finite".into(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Like [`Robot::check_q`], and every value within its joint's limits.
+    pub fn check_q_within_limits(&self, q: &[Real]) -> Result<()> {
+        self.check_q(q)?;
+        for (i, (value, joint)) in q.iter().zip(&self.joints).enumerate() {
+            if *value < joint.lower || *value > joint.upper {
+                return Err(Error::InvalidValue {
+                    what: format!("q[{i}] ({})", joint.name),
+                    value: *value,
+                    reason: format!(
+                        "outside the joint's limits [{}, {}]",
+                        joint.lower, joint.upper
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// True when every value of `q` (of the right length) lies within its joint's limits.
+    pub fn within_limits(&self, q: &[Real]) -> bool {
+        q.len() == self.dof()
+            && q.iter().zip(&self.joints).all(|(v, j)| *v >= j.lower && *v <= j.upper)
+    }
+
+    /// Clamps every value of `q` into its joint's limits.
+    #[inline]
+    pub fn clamp(&self, q: &mut [Real]) {
+        debug_assert_eq!(q.len(), self.dof());
+        for (v, j) in q.iter_mut().zip(&self.joints) {
+            *v = v.clamp(j.lower, j.upper);
+        }
+    }
+
+    /// Fills `q` with a configuration drawn uniformly within the limits; a continuous joint
+    /// draws from [-pi, pi], a prismatic joint without limits from [-1, 1] m.
+    pub fn random_q_into(&self, rng: &mut impl Rng, q: &mut [Real]) {
+        debug_assert_eq!(q.len(), self.dof());
+        for (v, j) in q.iter_mut().zip(&self.joints) {
+            let (lo, hi) = sampling_range(j);
+            *v = if hi > lo { rng.random_range(lo..=hi) } else { lo };
+        }
+    }
+
+    /// A configuration drawn uniformly within the limits (see [`Robot::random_q_into`]).
+    pub fn random_q(&self, rng: &mut impl Rng) -> Vec<Real> {
+        let mut q = vec![0.0; self.dof()];
+        self.random_q_into(rng, &mut q);
+        q
+    }
+
+    /// The robot with the held (off-chain) joint `name` at `value` (radians or meters), and
+    /// the held joints that mimic it updated. For the Panda, `panda_finger_joint1` at `w / 2`
+    /// opens the hand to width `w`.
+    pub fn with_held_joint(mut self, name: &str, value: Real) -> Result<Robot> {
+        let index =
+            self.held.iter().position(|h| h.name == name).ok_or_else(|| Error::InvalidValue {
+                what: format!("held joint `{name}`"),
+                value,
+                reason: format!(
+                    "the robot has no such joint off its chain (held joints: {})",
+                    self.held.iter().map(|h| h.name.as_str()).collect::<Vec<_>>().join(", ")
+                ),
+            })?;
+        let h = &self.held[index];
+        if !value.is_finite() || value < h.lower || value > h.upper {
+            return Err(Error::InvalidValue {
+                what: format!("held joint `{name}`"),
+                value,
+                reason: format!("outside the joint's limits [{}, {}]", h.lower, h.upper),
+            });
+        }
+        self.held[index].value = value;
+        for k in 0..self.held.len() {
+            if let Some((of, multiplier, offset)) = self.held[k].mimic
+                && of == index
+            {
+                self.held[k].value = multiplier * value + offset;
+            }
+        }
+        for h in &self.held {
+            self.frames[h.frame].parent_from_origin =
+                h.parent_from_origin * h.kind.motion(&h.axis, h.value);
+        }
+        self.digest = digest_hex(
+            format!(
+                "{}|{:?}",
+                self.digest,
+                self.held.iter().map(|h| (&h.name, h.value)).collect::<Vec<_>>()
+            )
+            .as_bytes(),
+        );
+        self.self_pairs = crate::collision::default_self_pairs(&self);
+        Ok(self)
+    }
+}
+
+/// The range random configurations are drawn from for one joint.
+fn sampling_range(j: &Joint) -> (Real, Real) {
+    let default = match j.kind {
+        JointKind::Prismatic => 1.0,
+        _ => std::f64::consts::PI,
+    };
+    let lo = if j.lower.is_finite() { j.lower } else { -default };
+    let hi = if j.upper.is_finite() { j.upper } else { default };
+    (lo, hi.max(lo))
+}
+
+/// The sum of the chain's offsets after the first joint frame, plus prismatic travel.
+fn reach_bound(frames: &[Frame], joints: &[Joint], chain: &[usize]) -> Real {
+    let Some(first) = chain.iter().position(|&k| frames[k].joint.is_some()) else {
+        return 0.0;
+    };
+    let mut res = 0.0;
+    for &k in &chain[first..] {
+        if k != chain[first] {
+            res += frames[k].parent_from_origin.translation.vector.norm();
+        }
+        if let Some(j) = frames[k].joint {
+            let joint = &joints[j];
+            if joint.kind == JointKind::Prismatic {
+                res += joint.lower.abs().max(joint.upper.abs());
+            }
+        }
+    }
+    res
+}
+
+/// FNV-1a, 64 bits, as 16 hex digits (the digests of caches).
+pub(crate) fn digest_hex(bytes: &[u8]) -> String {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        hash ^= u64::from(*b);
+        hash = hash.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{hash:016x}")
+}
+
+#[cfg(test)]
+mod tests;

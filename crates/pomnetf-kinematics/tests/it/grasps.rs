@@ -1,0 +1,384 @@
+//! Grasps: boxes of known size, every grasp checked by an independent computation (brute-force
+//! ray casts and a separating-axis test written here), determinism, the cache, and the 66 YCB
+//! meshes of `../shared/assets/ycb`.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector3;
+use parry3d_f64::shape::{Cuboid, SharedShape};
+use pomnetf_geometry::math::{Isometry3, Point3, Real};
+use pomnetf_geometry::{CollisionModel, Object};
+use pomnetf_kinematics::grasp::{
+    self, CacheStatus, Grasp, GraspConfig, Gripper, cached_grasps, sample_grasps_seeded,
+};
+use rayon::prelude::*;
+
+/// The Panda hand's boxes as the issue states them, written out here rather than taken from
+/// `Gripper::boxes`: (center in the tool frame, half-extents) of the palm and both fingers.
+fn panda_boxes(opening: Real) -> [(Vector3<Real>, Vector3<Real>); 3] {
+    let finger = Vector3::new(0.01, 0.0105, 0.027);
+    let y = opening / 2.0 + 0.0105;
+    [
+        (Vector3::new(0.0, 0.0, -0.07), Vector3::new(0.03, 0.10, 0.03)),
+        (Vector3::new(0.0, -y, -0.018), finger),
+        (Vector3::new(0.0, y, -0.018), finger),
+    ]
+}
+
+/// A box object of full side lengths `size`, surface from its part.
+fn box_object(name: &str, size: [Real; 3]) -> Object {
+    let parts = vec![(
+        Isometry3::identity(),
+        SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
+    )];
+    Object::from_parts(name, PathBuf::from(format!("test:{name}")), parts, None).unwrap()
+}
+
+/// The folder of the YCB meshes, or `None` (after a loud SKIP line) when it is absent.
+fn ycb_dir(test: &str) -> Option<PathBuf> {
+    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/assets/ycb"));
+    if dir.join("025_mug.obj").exists() {
+        Some(dir)
+    } else {
+        eprintln!("SKIP {test}: {} not found; this test needs ../shared/assets/ycb", dir.display());
+        None
+    }
+}
+
+fn ycb_object(dir: &Path, name: &str, pieces: bool) -> Object {
+    let mesh = dir.join(format!("{name}.obj"));
+    let model = if pieces {
+        CollisionModel::ConvexPieces(dir.join("convex").join(format!("{name}.obj")))
+    } else {
+        CollisionModel::ConvexHull
+    };
+    Object::from_mesh_file(&mesh, &model).unwrap()
+}
+
+/// Checks `grasps` against the Panda hand and the default config by computations of their own:
+/// brute-force rays from each finger's inner face toward the other first meet the surface mesh
+/// at the grasp's contacts, the surface there lies inside the friction cone, the width and
+/// opening are within the hand's, and no box of the hand at the grasp's opening meets the
+/// surface mesh (separating axes) or a collision part (parry's distance query, not the
+/// sampler's intersection test).
+#[track_caller]
+fn check_valid(object: &Object, grasps: &[Grasp]) {
+    let cfg = GraspConfig::default();
+    let cone = cfg.friction.atan();
+    let surface = object.surface();
+    let triangles: Vec<[Point3<Real>; 3]> =
+        surface.indices.iter().map(|t| t.map(|i| surface.vertices[i as usize])).collect();
+    let outward = signed_volume(&triangles).signum();
+    for (g, grasp) in grasps.iter().enumerate() {
+        let at = format!("{}: grasp {g} {grasp:?}", object.name);
+        let iso = grasp.obj_from_grasp;
+        let center = Point3::from(iso.translation.vector);
+        let y = iso.rotation * Vector3::y();
+        assert!(grasp.width <= 0.08 - cfg.width_margin + 1e-12, "{at}: too wide");
+        let min_opening = (grasp.width + cfg.clearance).min(0.08);
+        assert!(grasp.opening >= min_opening - 1e-12 && grasp.opening <= 0.08 + 1e-12, "{at}");
+        for (side, sign) in [(0, -1.0), (1, 1.0)] {
+            let face = center + y * (sign * grasp.opening / 2.0);
+            let dir = -y * sign;
+            let (t, tri) = first_hit(&triangles, &face, &dir).unwrap_or_else(|| panic!("{at}"));
+            let hit = face + dir * t;
+            assert!((hit - grasp.contacts[side]).norm() < 1e-6, "{at}: contact {side} at {hit}");
+            let expected = (grasp.opening - grasp.width) / 2.0;
+            assert!((t - expected).abs() < 1e-6, "{at}: contact {side} off center");
+            let n = (tri[1] - tri[0]).cross(&(tri[2] - tri[0])).normalize() * outward;
+            // The finger pushes along `dir`; the inward normal is -n.
+            let angle = dir.dot(&-n).clamp(-1.0, 1.0).acos();
+            assert!(angle <= cone + 1e-9, "{at}: contact {side} at {angle} rad, cone {cone}");
+        }
+        // The boxes at the grasp's opening miss the collision parts; the palm, and what each
+        // finger sweeps closing to width + clearance, miss the surface mesh.
+        let boxes = panda_boxes(grasp.opening);
+        let swept = |(center, half): (Vector3<Real>, Vector3<Real>)| {
+            let reach = (grasp.opening - min_opening) / 2.0;
+            let y = center.y - center.y.signum() * reach / 2.0;
+            (Vector3::new(center.x, y, center.z), half + Vector3::new(0.0, reach / 2.0, 0.0))
+        };
+        let against_mesh = [boxes[0], swept(boxes[1]), swept(boxes[2])];
+        for (b, (center_in_tcp, half)) in against_mesh.iter().enumerate() {
+            let box_from_obj = (iso * Isometry3::from(*center_in_tcp)).inverse();
+            for tri in &triangles {
+                let local = tri.map(|p| box_from_obj * p);
+                assert!(!triangle_meets_box(&local, half), "{at}: box {b} meets the surface");
+            }
+        }
+        for (b, (center_in_tcp, half)) in boxes.iter().enumerate() {
+            let obj_from_box = iso * Isometry3::from(*center_in_tcp);
+            let cuboid = Cuboid::new(*half);
+            for (p, (obj_from_part, part)) in object.parts().iter().enumerate() {
+                let d =
+                    parry3d_f64::query::distance(&obj_from_box, &cuboid, obj_from_part, &**part)
+                        .unwrap();
+                assert!(d > 0.0, "{at}: box {b} touches part {p}");
+            }
+        }
+    }
+}
+
+fn signed_volume(triangles: &[[Point3<Real>; 3]]) -> Real {
+    triangles.iter().map(|[a, b, c]| a.coords.dot(&b.coords.cross(&c.coords)) / 6.0).sum()
+}
+
+/// The nearest triangle crossed by the ray `origin + t dir`, t > 1e-9 (Moller-Trumbore).
+fn first_hit<'a>(
+    triangles: &'a [[Point3<Real>; 3]],
+    origin: &Point3<Real>,
+    dir: &Vector3<Real>,
+) -> Option<(Real, &'a [Point3<Real>; 3])> {
+    let mut best: Option<(Real, &[Point3<Real>; 3])> = None;
+    for tri in triangles {
+        let (e1, e2) = (tri[1] - tri[0], tri[2] - tri[0]);
+        let p = dir.cross(&e2);
+        let det = e1.dot(&p);
+        if det.abs() < 1e-15 {
+            continue;
+        }
+        let s = origin - tri[0];
+        let u = s.dot(&p) / det;
+        let q = s.cross(&e1);
+        let v = dir.dot(&q) / det;
+        let t = e2.dot(&q) / det;
+        let inside = (0.0..=1.0).contains(&u) && v >= 0.0 && u + v <= 1.0 && t > 1e-9;
+        if inside && best.is_none_or(|(bt, _)| t < bt) {
+            best = Some((t, tri));
+        }
+    }
+    best
+}
+
+/// Whether a triangle (in the box's frame) meets the box `[-half, half]`, by the 13 separating
+/// axes (Akenine-Moller); touching counts as meeting.
+fn triangle_meets_box(tri: &[Point3<Real>; 3], half: &Vector3<Real>) -> bool {
+    let v = tri.map(|p| p.coords);
+    let edges = [v[1] - v[0], v[2] - v[1], v[0] - v[2]];
+    let mut axes: Vec<Vector3<Real>> = vec![Vector3::x(), Vector3::y(), Vector3::z()];
+    axes.push(edges[0].cross(&edges[1]));
+    for e in &edges {
+        for a in [Vector3::x(), Vector3::y(), Vector3::z()] {
+            axes.push(a.cross(e));
+        }
+    }
+    !axes.iter().any(|axis| {
+        if axis.norm_squared() < 1e-24 {
+            return false;
+        }
+        let projections = v.map(|p| p.dot(axis));
+        let (lo, hi) = projections
+            .iter()
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(l, h), &x| (l.min(x), h.max(x)));
+        let r = half.x * axis.x.abs() + half.y * axis.y.abs() + half.z * axis.z.abs();
+        lo > r || hi < -r
+    })
+}
+
+/// A lower bound of the object's smallest width (over all directions, the extent of its
+/// surface between two parallel planes), meters: the smallest extent over a grid of directions,
+/// less what the width can change between a direction and its nearest grid neighbor.
+fn min_width_lower_bound(object: &Object) -> Real {
+    let (hull, _) = parry3d_f64::transformation::convex_hull(&object.surface().vertices);
+    let center = object.aabb().center();
+    let radius = hull.iter().map(|p| (p - center).norm()).fold(0.0, Real::max);
+    // Directions through a grid on three faces of the cube (a hemisphere: widths are even).
+    const N: i32 = 150;
+    let step = 1.0 / Real::from(N);
+    let mut min_width = Real::INFINITY;
+    for face in 0..3 {
+        for i in -N..=N {
+            for j in -N..=N {
+                let mut d = Vector3::zeros();
+                d[face] = 1.0;
+                d[(face + 1) % 3] = Real::from(i) * step;
+                d[(face + 2) % 3] = Real::from(j) * step;
+                let d = d.normalize();
+                let (lo, hi) =
+                    hull.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(l, h), p| {
+                        let x = p.coords.dot(&d);
+                        (l.min(x), h.max(x))
+                    });
+                min_width = min_width.min(hi - lo);
+            }
+        }
+    }
+    // Every unit direction is within an angle of step / sqrt(2) of a grid direction, and the
+    // width changes by at most 2 * radius * |d1 - d2|.
+    min_width - 2.0 * radius * step / std::f64::consts::SQRT_2
+}
+
+#[test]
+fn a_box_is_grasped_across_its_narrow_faces() {
+    let object = box_object("slab", [0.04, 0.12, 0.2]);
+    let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
+    assert!(grasps.len() >= 10, "{} grasps", grasps.len());
+    for g in &grasps {
+        assert!((g.width - 0.04).abs() < 1e-9, "{g:?}");
+        let y = g.obj_from_grasp.rotation * Vector3::y();
+        assert!(y.x.abs() > 1.0 - 1e-9, "closing along x: {y}");
+        assert!(g.contact_angles.iter().all(|&a| a < 1e-6), "{g:?}");
+        assert!((0.0..=1.0).contains(&g.score));
+    }
+    assert!(grasps.windows(2).all(|w| w[0].score >= w[1].score), "sorted best first");
+    check_valid(&object, &grasps);
+}
+
+#[test]
+fn a_box_too_wide_everywhere_has_no_grasps() {
+    let object = box_object("crate", [0.09, 0.1, 0.12]);
+    assert!(
+        sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0).is_empty()
+    );
+    // Just under the opening less the margin it fits again.
+    let object = box_object("crate", [0.0765, 0.1, 0.12]);
+    let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
+    assert!(!grasps.is_empty());
+    check_valid(&object, &grasps);
+}
+
+#[test]
+fn ycb_grasps_pass_the_independent_checks() {
+    let Some(dir) = ycb_dir("ycb_grasps_pass_the_independent_checks") else { return };
+    let cfg = GraspConfig { n_points: 96, ..GraspConfig::default() };
+    for (name, pieces) in [("025_mug", true), ("004_sugar_box", false), ("065-h_cups", true)] {
+        let object = ycb_object(&dir, name, pieces);
+        let grasps = grasp::sample_grasps_seeded(&object, &Gripper::panda(), &cfg, 1);
+        assert!(!grasps.is_empty(), "{name}");
+        check_valid(&object, &grasps);
+    }
+}
+
+#[test]
+fn same_seed_same_grasps_whatever_the_thread_count() {
+    let object = box_object("sugar", [0.049, 0.094, 0.176]);
+    let (gripper, cfg) = (Gripper::panda(), GraspConfig::default());
+    let on = |threads: usize, seed: u64| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| sample_grasps_seeded(&object, &gripper, &cfg, seed))
+    };
+    let one = on(1, 7);
+    assert!(one.len() >= 10);
+    assert_eq!(one, on(3, 7));
+    assert_eq!(one, sample_grasps_seeded(&object, &gripper, &cfg, 7));
+    assert_ne!(one, on(1, 8), "another seed, other grasps");
+}
+
+#[test]
+fn the_cache_is_reused_until_its_key_changes() {
+    let dir = tempfile::tempdir().unwrap();
+    let (gripper, cfg) = (Gripper::panda(), GraspConfig { n_points: 64, ..Default::default() });
+    let object = box_object("block", [0.04, 0.06, 0.1]);
+    let first = cached_grasps(dir.path(), &object, &gripper, &cfg, 0).unwrap();
+    assert_eq!(first.status, CacheStatus::Created);
+    assert_eq!(first.path, grasp::cache_path(dir.path(), &object));
+    assert!(first.path.ends_with("block.grasps.json"));
+    assert_eq!(first.grasps, sample_grasps_seeded(&object, &gripper, &cfg, 0));
+
+    let again = cached_grasps(dir.path(), &object, &gripper, &cfg, 0).unwrap();
+    assert_eq!(again.status, CacheStatus::Reused);
+    assert_eq!(again.grasps.len(), first.grasps.len());
+    for (a, b) in again.grasps.iter().zip(&first.grasps) {
+        // JSON keeps every digit, but serde_json's parser may round the last bit.
+        assert!(
+            (a.obj_from_grasp.translation.vector - b.obj_from_grasp.translation.vector).norm()
+                < 1e-15
+        );
+        assert!(a.obj_from_grasp.rotation.angle_to(&b.obj_from_grasp.rotation) < 1e-7);
+        assert!((a.width - b.width).abs() < 1e-15 && (a.score - b.score).abs() < 1e-15);
+    }
+
+    // The same name with other geometry, another config, another seed, a broken file.
+    let bigger = box_object("block", [0.05, 0.06, 0.1]);
+    let changed = cached_grasps(dir.path(), &bigger, &gripper, &cfg, 0).unwrap();
+    assert_eq!(changed.status, CacheStatus::Replaced);
+    assert!(changed.grasps.iter().any(|g| (g.width - 0.05).abs() < 1e-9));
+    assert_eq!(
+        cached_grasps(dir.path(), &bigger, &gripper, &cfg, 0).unwrap().status,
+        CacheStatus::Reused
+    );
+    let other_cfg = GraspConfig { friction: 0.3, ..cfg.clone() };
+    assert_eq!(
+        cached_grasps(dir.path(), &bigger, &gripper, &other_cfg, 0).unwrap().status,
+        CacheStatus::Replaced
+    );
+    assert_eq!(
+        cached_grasps(dir.path(), &bigger, &gripper, &other_cfg, 1).unwrap().status,
+        CacheStatus::Replaced
+    );
+    std::fs::write(&changed.path, "{ not json").unwrap();
+    let repaired = cached_grasps(dir.path(), &bigger, &gripper, &other_cfg, 1).unwrap();
+    assert_eq!(repaired.status, CacheStatus::Replaced);
+    assert!(!repaired.grasps.is_empty());
+    assert_ne!(
+        grasp::cache_key(&object, &gripper, &cfg, 0),
+        grasp::cache_key(&bigger, &gripper, &cfg, 0)
+    );
+}
+
+#[test]
+fn transforms_compose() {
+    let object = box_object("slab", [0.04, 0.12, 0.2]);
+    let g = &sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 3)[0];
+    let world_from_obj = Isometry3::new(Vector3::new(0.5, -0.1, 0.3), Vector3::new(0.2, -0.4, 1.1));
+    let world_from_hand = grasp::world_from_hand(&world_from_obj, g);
+    let back = grasp::world_from_obj(&world_from_hand, g);
+    assert!((back.translation.vector - world_from_obj.translation.vector).norm() < 1e-12);
+    assert!(back.rotation.angle_to(&world_from_obj.rotation) < 1e-9);
+    let again = grasp::obj_from_grasp(&world_from_obj, &world_from_hand);
+    assert!((again.translation.vector - g.obj_from_grasp.translation.vector).norm() < 1e-12);
+    // The contacts sit on the tool's y axis, -y first.
+    let c0 = world_from_hand * Point3::new(0.0, -g.width / 2.0, 0.0);
+    assert!((c0 - world_from_obj * g.contacts[0]).norm() < 1e-12);
+}
+
+/// Issue 3: at least 10 grasps for every YCB object that fits the opening somewhere; the
+/// objects that do not are listed, and each is shown too wide in every direction.
+#[test]
+fn every_ycb_object_that_fits_gets_ten_grasps() {
+    let Some(dir) = ycb_dir("every_ycb_object_that_fits_gets_ten_grasps") else { return };
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| {
+            let path = e.unwrap().path();
+            (path.extension()? == "obj").then(|| path.file_stem()?.to_str().map(str::to_string))?
+        })
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 66, "{names:?}");
+    let (gripper, cfg) = (Gripper::panda(), GraspConfig::default());
+    let max_width = gripper.max_grasp_width(cfg.clearance);
+    let started = std::time::Instant::now();
+    let results: Vec<(String, usize, Option<Real>)> = names
+        .par_iter()
+        .map(|name| {
+            let object = ycb_object(&dir, name, true);
+            let grasps = sample_grasps_seeded(&object, &gripper, &cfg, 0);
+            check_valid(&object, &grasps[..grasps.len().min(3)]);
+            let lower_bound = (grasps.len() < 10).then(|| min_width_lower_bound(&object));
+            (name.clone(), grasps.len(), lower_bound)
+        })
+        .collect();
+    let mut counts: Vec<usize> = results.iter().map(|r| r.1).filter(|&n| n >= 10).collect();
+    counts.sort();
+    eprintln!(
+        "YCB grasps ({:.1} s): {} of {} objects with >= 10; among them min {}, median {}, max {}",
+        started.elapsed().as_secs_f64(),
+        counts.len(),
+        results.len(),
+        counts.first().unwrap_or(&0),
+        counts.get(counts.len() / 2).unwrap_or(&0),
+        counts.last().unwrap_or(&0),
+    );
+    let mut fewest: Vec<&(String, usize, Option<Real>)> =
+        results.iter().filter(|r| r.1 >= 10).collect();
+    fewest.sort_by_key(|r| r.1);
+    let fewest: Vec<String> = fewest.iter().take(5).map(|r| format!("{} {}", r.0, r.1)).collect();
+    eprintln!("  fewest: {}", fewest.join(", "));
+    for (name, n, lower_bound) in &results {
+        if let Some(lb) = lower_bound {
+            eprintln!("  does not fit: {name}: {n} grasps, smallest width >= {lb:.4} m");
+            assert!(*lb > max_width, "{name} has {n} grasps but fits: smallest width >= {lb}");
+        }
+    }
+}

@@ -1,0 +1,153 @@
+//! The reachability map: lookups, determinism, and its cache (rebuilt when the robot, the scene
+//! or the resolution changes). Coarse grids keep these fast.
+
+use std::path::Path;
+
+use pomnetf_geometry::math::Point3;
+use pomnetf_geometry::{Pose, Reachability, Scene};
+use pomnetf_kinematics::Robot;
+use pomnetf_kinematics::reach::{CacheStatus, Lookup, ReachConfig, ReachMap};
+
+fn scene(block_x: f64) -> Scene {
+    let text = format!(
+        r#"
+schema = 1
+name = "small"
+[workspace]
+min = [0.35, -0.1, 0.1]
+max = [0.55, 0.1, 0.3]
+[robot]
+base_xyz = [0.0, 0.0, 0.0]
+[speed]
+d_min = 0.005
+d_max = 0.05
+s_const = 1.0
+[[obstacles]]
+name = "block"
+kind = "box"
+size = [0.1, 0.1, 0.1]
+xyz = [{block_x}, 0.1, 0.1]
+"#
+    );
+    Scene::from_toml_str(&text, Path::new("small.toml"), Path::new(".")).unwrap()
+}
+
+fn coarse() -> ReachConfig {
+    ReachConfig { resolution: 0.1, directions: 14, ..ReachConfig::default() }
+}
+
+#[test]
+fn map_marks_reachable_nodes_and_is_zero_outside() {
+    let robot = Robot::panda();
+    let scene = scene(0.55);
+    let map = ReachMap::build(&robot, &scene, &coarse(), false).unwrap();
+    assert_eq!(map.dims(), [3, 3, 3]);
+    // The node inside the block is unreachable (the hand would be in it); most others are.
+    assert_eq!(map.node(2, 2, 0), 0, "inside the block");
+    let share = map.reachable_share();
+    assert!(share > 0.7, "share {share}");
+    // The node at the workspace center, (0.45, 0, 0.2), is an easy reach for a Panda.
+    assert_eq!(map.node(1, 1, 1), 1);
+    assert_eq!(map.value_at(&Point3::new(0.45, 0.0, 0.2)), 1.0);
+    assert_eq!(map.value_at(&Point3::new(0.9, 0.0, 0.2)), 0.0, "outside the grid");
+    assert_eq!(
+        map.reachability(&Pose::new(0.45, 0.0, 0.2, 0.3, 0.2, 0.1)),
+        1.0,
+        "orientation ignored"
+    );
+    // Trilinear between a reachable and an unreachable node, nearest snaps.
+    let a = map.node_position(1, 2, 0);
+    let b = map.node_position(2, 2, 0);
+    let mid = Point3::from((a.coords * 0.75) + (b.coords * 0.25));
+    let expect = 0.75 * f64::from(map.node(1, 2, 0)) + 0.25 * f64::from(map.node(2, 2, 0));
+    assert!((map.value_at(&mid) - expect).abs() < 1e-12);
+    let mut nearest = map.clone();
+    nearest.lookup = Lookup::Nearest;
+    assert_eq!(nearest.value_at(&mid), f64::from(map.node(1, 2, 0)));
+}
+
+#[test]
+fn map_is_the_same_whatever_the_thread_count() {
+    let robot = Robot::panda();
+    let scene = scene(0.55);
+    let build = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| ReachMap::build(&robot, &scene, &coarse(), false).unwrap())
+    };
+    let (one, two) = (build(1), build(2));
+    let nodes = |m: &ReachMap| {
+        let [nx, ny, nz] = m.dims();
+        (0..nx * ny * nz).map(|n| m.node(n % nx, (n / nx) % ny, n / (nx * ny))).collect::<Vec<_>>()
+    };
+    assert_eq!(nodes(&one), nodes(&two));
+}
+
+#[test]
+fn cache_is_reused_and_rebuilt_when_robot_scene_or_resolution_change() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = Robot::panda();
+    let cfg = coarse();
+    let (first, status) =
+        ReachMap::load_or_build(&robot, &scene(0.55), &cfg, dir.path(), false).unwrap();
+    assert_eq!(status, CacheStatus::Built);
+    let path = ReachMap::cache_path(&robot, &scene(0.55), dir.path());
+    assert!(path.exists());
+
+    let (again, status) =
+        ReachMap::load_or_build(&robot, &scene(0.55), &cfg, dir.path(), false).unwrap();
+    assert_eq!(status, CacheStatus::Hit);
+    assert_eq!(again.key(), first.key());
+    assert_eq!(again.reachable_share(), first.reachable_share());
+
+    let finer = ReachConfig { resolution: 0.07, ..cfg.clone() };
+    let (_, status) =
+        ReachMap::load_or_build(&robot, &scene(0.55), &finer, dir.path(), false).unwrap();
+    assert!(
+        matches!(&status, CacheStatus::Rebuilt { reason } if reason == "resolution changed"),
+        "{status:?}"
+    );
+
+    let (_, status) =
+        ReachMap::load_or_build(&robot, &scene(0.45), &finer, dir.path(), false).unwrap();
+    assert!(
+        matches!(&status, CacheStatus::Rebuilt { reason } if reason == "scene changed"),
+        "{status:?}"
+    );
+
+    let open = Robot::panda().with_held_joint("panda_finger_joint1", 0.04).unwrap();
+    let (_, status) =
+        ReachMap::load_or_build(&open, &scene(0.45), &finer, dir.path(), false).unwrap();
+    assert!(
+        matches!(&status, CacheStatus::Rebuilt { reason } if reason == "robot changed"),
+        "{status:?}"
+    );
+
+    let (_, status) =
+        ReachMap::load_or_build(&open, &scene(0.45), &finer, dir.path(), false).unwrap();
+    assert_eq!(status, CacheStatus::Hit);
+
+    std::fs::write(&path, b"garbage").unwrap();
+    let (_, status) =
+        ReachMap::load_or_build(&open, &scene(0.45), &finer, dir.path(), false).unwrap();
+    assert!(
+        matches!(&status, CacheStatus::Rebuilt { reason } if reason.starts_with("unreadable")),
+        "{status:?}"
+    );
+    let err = ReachMap::read(&dir.path().join("nothing.bin")).unwrap_err().to_string();
+    assert!(err.contains("nothing.bin"), "{err}");
+}
+
+#[test]
+fn bad_reach_settings_are_errors() {
+    let robot = Robot::panda();
+    let err =
+        ReachMap::build(&robot, &scene(0.55), &ReachConfig { resolution: 0.0, ..coarse() }, false)
+            .unwrap_err()
+            .to_string();
+    assert!(err.contains("reach.resolution"), "{err}");
+    let err =
+        ReachMap::build(&robot, &scene(0.55), &ReachConfig { directions: 7, ..coarse() }, false)
+            .unwrap_err()
+            .to_string();
+    assert!(err.contains("reach.directions"), "{err}");
+}
