@@ -1,18 +1,23 @@
 //! `pomnetf-field`: the neural time field T(p_s, p_g) of POM-NeTF (Eq. 10) in candle.
 //!
 //! - [`model::TimeFieldNet`]: the network; its `forward` gives T and both input gradients as
-//!   differentiable tensors.
-//! - [`loss`]: Eq. 12 (isotropic speed loss) and the Dirichlet energy of Eq. 14.
+//!   differentiable tensors, `forward_laplacian` also the Laplacians of tau (forward mode).
+//! - [`loss`]: Eq. 12 (isotropic speed loss), the Dirichlet energy of Eq. 14, and the
+//!   P-NTFields viscous loss.
 //! - [`convert`]: the one place where f64 geometry becomes tensors.
 //! - [`config::ModelConfig`]: the architecture, from TOML.
 //!
 //! - [`train::train`]: AdamW training with the progressive schedule, rollback guard,
 //!   validation, atomic checkpoints ([`checkpoint`]) and resume.
+//! - [`eval::FieldEvaluator`]: the allocation-free f32 evaluator of T and both gradients, bound
+//!   to an object as an `ObjectField` that implements `pomnetf_geometry::TimeField`.
 //!
-//! Still to come with the field issue: the P-NTFields Laplacian and the allocation-free
-//! evaluator implementing `pomnetf_geometry::TimeField`.
+//! Cargo feature `mimalloc`: [`alloc::retain_freed_memory`] for programs (and benches) that use
+//! mimalloc as their global allocator.
 #![warn(missing_docs)]
 
+#[cfg(feature = "mimalloc")]
+pub mod alloc;
 pub mod checkpoint;
 pub mod config;
 pub mod convert;

@@ -6,7 +6,9 @@
 //! tensor ops (the reverse pass of each layer by hand), and one ordinary `backward()` of the loss
 //! then differentiates through it correctly.
 
-use candle_core::{Result, Tensor};
+use candle_core::backend::BackendStorage;
+use candle_core::cpu_backend::unary_map;
+use candle_core::{CpuStorage, CustomOp1, Layout, Result, Shape, Tensor};
 use candle_nn::{Linear, Module, VarBuilder};
 
 /// Softplus(beta) and its derivative, the activation of the pose encoder and the generator.
@@ -17,11 +19,11 @@ pub struct Softplus {
 }
 
 impl Softplus {
-    /// `log(1 + exp(beta z)) / beta`, computed stably as `(relu(bz) + log(1 + exp(-|bz|))) / b`.
+    /// `log(1 + exp(beta z)) / beta`, computed stably as `(max(bz, 0) + log1p(exp(-|bz|))) / b`
+    /// in one fused pass, whose backward is `sigmoid(beta z)` (itself differentiable, so the
+    /// loss can differentiate through the input gradients).
     pub fn forward(&self, z: &Tensor) -> Result<Tensor> {
-        let bz = z.affine(self.beta, 0.0)?;
-        let tail = bz.abs()?.neg()?.exp()?.affine(1.0, 1.0)?.log()?;
-        (bz.relu()? + tail)?.affine(1.0 / self.beta, 0.0)
+        z.apply_op1(SoftplusOp { beta: self.beta })
     }
 
     /// The derivative `sigmoid(beta z)`.
@@ -101,6 +103,45 @@ impl Jet {
             lap: (&self.lap + &other.lap)?,
             k: self.k,
         })
+    }
+}
+
+/// The fused softplus: one pass over the data instead of nine elementwise ops (each a fresh
+/// buffer on the CPU backend).
+#[derive(Debug, Clone, Copy)]
+struct SoftplusOp {
+    beta: f64,
+}
+
+impl CustomOp1 for SoftplusOp {
+    fn name(&self) -> &'static str {
+        "softplus"
+    }
+
+    fn cpu_fwd(&self, storage: &CpuStorage, layout: &Layout) -> Result<(CpuStorage, Shape)> {
+        let b = self.beta;
+        let out = match storage {
+            CpuStorage::F32(v) => {
+                let (b, inv) = (b as f32, 1.0 / b as f32);
+                CpuStorage::F32(unary_map(v, layout, |z: f32| {
+                    let bz = b * z;
+                    (bz.max(0.0) + (-bz.abs()).exp().ln_1p()) * inv
+                }))
+            }
+            CpuStorage::F64(v) => CpuStorage::F64(unary_map(v, layout, |z: f64| {
+                let bz = b * z;
+                (bz.max(0.0) + (-bz.abs()).exp().ln_1p()) / b
+            })),
+            other => {
+                return Err(candle_core::Error::UnsupportedDTypeForOp(other.dtype(), "softplus"));
+            }
+        };
+        Ok((out, layout.shape().clone()))
+    }
+
+    fn bwd(&self, arg: &Tensor, _res: &Tensor, grad_res: &Tensor) -> Result<Option<Tensor>> {
+        let d = candle_nn::ops::sigmoid(&arg.affine(self.beta, 0.0)?)?;
+        Ok(Some(grad_res.mul(&d)?))
     }
 }
 

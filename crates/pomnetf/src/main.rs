@@ -231,6 +231,8 @@ enum RenderCommand {
 }
 
 fn main() -> ExitCode {
+    // Training allocates and frees megabytes per op; keep them rather than re-faulting pages.
+    pomnetf_field::alloc::retain_freed_memory();
     let cli = Cli::parse();
     match run(cli.command) {
         Ok(value) => {

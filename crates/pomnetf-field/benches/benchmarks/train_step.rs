@@ -54,7 +54,15 @@ pub(crate) fn train_step(c: &mut Criterion) {
         ("p_ntfields_b1000", Variant::PNtfields, &config),
         ("pom_netf_pnt_size_b1000", Variant::PomNetf, &pnt_size),
         ("pom_netf_full_size_b1000", Variant::PomNetf, &full),
+        // The same after `retain_freed_memory` (it stays set for what follows).
+        ("pom_netf_full_size_b1000_retained", Variant::PomNetf, &full),
     ] {
+        if name.ends_with("_retained") {
+            #[cfg(feature = "mimalloc")]
+            assert!(pomnetf_field::alloc::retain_freed_memory(), "mimalloc's purge delay is set");
+            #[cfg(not(feature = "mimalloc"))]
+            continue;
+        }
         let cfg = TrainConfig { variant, model: config.clone(), ..TrainConfig::default() };
         let varmap = VarMap::new();
         let net = TimeFieldNet::new(config, norm, &varmap, DType::F32, &device).unwrap();

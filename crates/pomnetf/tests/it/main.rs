@@ -439,3 +439,9 @@ fn render_field_draws_a_heat_map() {
         &["trained on scene `tabletop`"],
     );
 }
+
+/// The program's allocator tuning finds mimalloc's purge-delay option where it expects it.
+#[test]
+fn mimalloc_retains_freed_memory() {
+    assert!(pomnetf_field::alloc::retain_freed_memory());
+}
