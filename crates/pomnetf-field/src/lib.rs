@@ -23,6 +23,7 @@ pub mod config;
 pub mod convert;
 pub mod error;
 pub mod eval;
+mod fused;
 pub mod loss;
 pub mod mlp;
 pub mod model;

@@ -6,9 +6,7 @@
 //! tensor ops (the reverse pass of each layer by hand), and one ordinary `backward()` of the loss
 //! then differentiates through it correctly.
 
-use candle_core::backend::BackendStorage;
-use candle_core::cpu_backend::unary_map;
-use candle_core::{CpuStorage, CustomOp1, Layout, Result, Shape, Tensor};
+use candle_core::{Result, Tensor};
 use candle_nn::{Linear, Module, VarBuilder};
 
 /// Softplus(beta) and its derivative, the activation of the pose encoder and the generator.
@@ -23,7 +21,13 @@ impl Softplus {
     /// in one fused pass, whose backward is `sigmoid(beta z)` (itself differentiable, so the
     /// loss can differentiate through the input gradients).
     pub fn forward(&self, z: &Tensor) -> Result<Tensor> {
-        z.apply_op1(SoftplusOp { beta: self.beta })
+        crate::fused::softplus(z, self.beta)
+    }
+
+    /// `g * sigmoid(beta z)`, the reverse pass through the activation, fused (one pass forward,
+    /// two fused passes in the backward). `g` and `z` have the same shape.
+    pub fn reverse(&self, g: &Tensor, z: &Tensor) -> Result<Tensor> {
+        crate::fused::softplus_reverse(g, z, self.beta)
     }
 
     /// The derivative `sigmoid(beta z)`.
@@ -103,45 +107,6 @@ impl Jet {
             lap: (&self.lap + &other.lap)?,
             k: self.k,
         })
-    }
-}
-
-/// The fused softplus: one pass over the data instead of nine elementwise ops (each a fresh
-/// buffer on the CPU backend).
-#[derive(Debug, Clone, Copy)]
-struct SoftplusOp {
-    beta: f64,
-}
-
-impl CustomOp1 for SoftplusOp {
-    fn name(&self) -> &'static str {
-        "softplus"
-    }
-
-    fn cpu_fwd(&self, storage: &CpuStorage, layout: &Layout) -> Result<(CpuStorage, Shape)> {
-        let b = self.beta;
-        let out = match storage {
-            CpuStorage::F32(v) => {
-                let (b, inv) = (b as f32, 1.0 / b as f32);
-                CpuStorage::F32(unary_map(v, layout, |z: f32| {
-                    let bz = b * z;
-                    (bz.max(0.0) + (-bz.abs()).exp().ln_1p()) * inv
-                }))
-            }
-            CpuStorage::F64(v) => CpuStorage::F64(unary_map(v, layout, |z: f64| {
-                let bz = b * z;
-                (bz.max(0.0) + (-bz.abs()).exp().ln_1p()) / b
-            })),
-            other => {
-                return Err(candle_core::Error::UnsupportedDTypeForOp(other.dtype(), "softplus"));
-            }
-        };
-        Ok((out, layout.shape().clone()))
-    }
-
-    fn bwd(&self, arg: &Tensor, _res: &Tensor, grad_res: &Tensor) -> Result<Option<Tensor>> {
-        let d = candle_nn::ops::sigmoid(&arg.affine(self.beta, 0.0)?)?;
-        Ok(Some(grad_res.mul(&d)?))
     }
 }
 
@@ -243,12 +208,12 @@ impl ResMlp {
         for (i, (a, b)) in self.blocks.iter().enumerate().rev() {
             let za = &cache.pre[1 + 2 * i];
             let zb = &cache.pre[2 + 2 * i];
-            let g_zb = (&g * self.act.derivative(zb)?)?;
+            let g_zb = self.act.reverse(&g, zb)?;
             let g_ha = reverse_linear(b, &g_zb)?;
-            let g_za = (g_ha * self.act.derivative(za)?)?;
+            let g_za = self.act.reverse(&g_ha, za)?;
             g = (g + reverse_linear(a, &g_za)?)?;
         }
-        let g_z = (g * self.act.derivative(&cache.pre[0])?)?;
+        let g_z = self.act.reverse(&g, &cache.pre[0])?;
         reverse_linear(&self.input, &g_z)
     }
 }

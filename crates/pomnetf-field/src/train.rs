@@ -56,7 +56,7 @@ pub struct TrainConfig {
     /// Optimizer steps. Default: 4000.
     pub steps: usize,
     /// Wall-clock budget in seconds; training stops at whichever of `steps` and this comes
-    /// first. Default: 300.
+    /// first. Default: 290 (so that data, training and validation of the quick default fit in 5 minutes).
     pub max_seconds: f64,
     /// Pairs per step. Default: 1000.
     pub batch_size: usize,
@@ -98,7 +98,7 @@ impl Default for TrainConfig {
             variant: Variant::PomNetf,
             model: ModelConfig::default(),
             steps: 4000,
-            max_seconds: 300.0,
+            max_seconds: 290.0,
             batch_size: 1000,
             lr: 1e-3,
             lr_final: 1e-4,
