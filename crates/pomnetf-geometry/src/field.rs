@@ -50,6 +50,17 @@ pub trait TimeField: Sync {
     }
 }
 
+/// A borrowed field is a field (planners take theirs by value).
+impl<T: TimeField + ?Sized> TimeField for &T {
+    fn metric(&self) -> PoseMetric {
+        (**self).metric()
+    }
+
+    fn eval_batch(&self, starts: &[Pose], goals: &[Pose], out: &mut [TimeSample]) {
+        (**self).eval_batch(starts, goals, out)
+    }
+}
+
 /// T = D(p_s, p_g) / speed with D the weighted pose distance: the exact solution of the Eikonal
 /// equation for a constant speed in free space. The gradient flow on it goes straight.
 #[derive(Debug, Clone, Copy, PartialEq)]

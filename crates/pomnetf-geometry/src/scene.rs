@@ -13,9 +13,12 @@ use parry3d_f64::shape::SharedShape;
 
 use crate::error::{Error, Result};
 use crate::format;
-use crate::math::{Isometry3, Point3, Real, Vector3};
+use crate::math::{Isometry3, Real, Vector3};
 use crate::pose::Pose;
 use crate::shape::Primitive;
+
+/// How far (m) beyond the workspace bounds [`Scene::in_workspace`] still accepts a position.
+pub const WORKSPACE_TOLERANCE: Real = 1e-9;
 
 /// Names of the built-in scenes, in the paper's order.
 pub const BUILTIN_SCENES: [&str; 3] = ["tabletop", "u_tunnel", "cabinet"];
@@ -216,9 +219,15 @@ impl Scene {
         crate::format::digest_hex(text.as_bytes())
     }
 
-    /// True when the object frame's origin of `pose` lies inside the workspace bounds.
+    /// True when the object frame's origin of `pose` lies inside the workspace bounds, up to
+    /// [`WORKSPACE_TOLERANCE`] (so that a pose interpolated between two poses on a bound, which
+    /// rounding can put 1e-16 m beyond it, still counts as inside).
     pub fn in_workspace(&self, pose: &Pose) -> bool {
-        self.workspace.contains_local_point(&Point3::new(pose.x, pose.y, pose.z))
+        let p = [pose.x, pose.y, pose.z];
+        (0..3).all(|i| {
+            p[i] >= self.workspace.mins[i] - WORKSPACE_TOLERANCE
+                && p[i] <= self.workspace.maxs[i] + WORKSPACE_TOLERANCE
+        })
     }
 }
 

@@ -21,7 +21,7 @@ pub struct PathCheckConfig {
     /// Default: 0.5.
     pub max_joint_step: Real,
     /// Largest change of any joint between the configurations checked for collision along a
-    /// segment, radians or meters. Default: 0.02 (about 2 cm of hand motion at 1 m reach).
+    /// segment, radians or meters. Default: 0.005 (at most 5 mm of hand motion per joint at 1 m reach, close to the 2 mm of the object check).
     pub resolution: Real,
     /// Tolerance on the joint limits, radians or meters. Default: 1e-9.
     pub limit_tolerance: Real,
@@ -34,7 +34,7 @@ impl Default for PathCheckConfig {
     fn default() -> PathCheckConfig {
         PathCheckConfig {
             max_joint_step: 0.5,
-            resolution: 0.02,
+            resolution: 0.005,
             limit_tolerance: 1e-9,
             collision: CollisionConfig::default(),
         }

@@ -10,6 +10,8 @@
 //! [`FlowConfig::max_step`], and a flow whose ends stop approaching each other is reported as
 //! stalled instead of spinning to the step limit.
 
+use pomnetf_geometry::math::Point3;
+use pomnetf_geometry::parry::bounding_volume::Aabb;
 use pomnetf_geometry::{POSE_DIM, Pose, PoseMetric, Real, TimeField};
 use serde::Serialize;
 
@@ -46,7 +48,7 @@ impl Default for FlowConfig {
 }
 
 /// Why the flow stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum FlowStop {
     /// The ends met: the path is joined.
@@ -93,13 +95,31 @@ fn end_step(grad: &[Real; POSE_DIM], metric: &PoseMetric, cfg: &FlowConfig) -> [
     std::array::from_fn(|i| scale * grad[i] * if i < 3 { 1.0 } else { iw2 })
 }
 
-/// The object path from `start` to `goal` by the flow of Eq. 13 on `field`.
+/// The object path from `start` to `goal` by the flow of Eq. 13 on `field`, unbounded.
 pub fn object_path<F: TimeField + ?Sized>(
     field: &F,
     start: &Pose,
     goal: &Pose,
     cfg: &FlowConfig,
 ) -> FlowPath {
+    let everywhere = Aabb::new(Point3::from([Real::MIN; 3]), Point3::from([Real::MAX; 3]));
+    object_path_within(field, start, goal, cfg, &everywhere)
+}
+
+/// The object path by the flow of Eq. 13, with every step's position projected into `bounds`
+/// (the scene's workspace: the field knows nothing outside it, and the validator refuses paths
+/// that leave it).
+pub fn object_path_within<F: TimeField + ?Sized>(
+    field: &F,
+    start: &Pose,
+    goal: &Pose,
+    cfg: &FlowConfig,
+    bounds: &Aabb,
+) -> FlowPath {
+    let clamp = |p: Pose| -> Pose {
+        let c = |v: Real, i: usize| v.clamp(bounds.mins[i], bounds.maxs[i]);
+        Pose { x: c(p.x, 0), y: c(p.y, 1), z: c(p.z, 2), ..p }
+    };
     let metric = field.metric();
     let mut forward = vec![*start];
     let mut backward = vec![*goal];
@@ -125,8 +145,8 @@ pub fn object_path<F: TimeField + ?Sized>(
         // Never step past each other: the two steps together cover at most the gap.
         let total = metric.distance(&s, &s.offset(&ds)) + metric.distance(&g, &g.offset(&dg));
         let shrink = if total > gap { gap / total } else { 1.0 };
-        s = s.offset(&ds.map(|v| v * shrink));
-        g = g.offset(&dg.map(|v| v * shrink));
+        s = clamp(s.offset(&ds.map(|v| v * shrink)));
+        g = clamp(g.offset(&dg.map(|v| v * shrink)));
         forward.push(s);
         backward.push(g);
         steps += 1;

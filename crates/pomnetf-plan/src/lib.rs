@@ -1,8 +1,26 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+pub mod error;
+pub mod field_planner;
 pub mod flow;
+pub mod omanip;
+pub mod plan;
+pub mod rmp;
 pub mod validate;
 
-pub use flow::{FlowConfig, FlowPath, FlowStop, object_path};
-pub use validate::{ObjectPathFailure, ObjectPathStats, ValidationConfig, check_object_path};
+pub use error::{End, Error, PoseErrorKind, Result};
+pub use field_planner::{FieldPlanner, FieldPlannerConfig};
+pub use flow::{FlowConfig, FlowPath, FlowStop, object_path, object_path_within};
+pub use omanip::{
+    OManipConfig, OManipFailure, OManipOutcome, OManipSolution, omanip, straight_path,
+};
+pub use plan::{
+    Failure, FailureReason, FlowStats, Limits, OManipStats, PLAN_SCHEMA, Plan, PlanGrasp,
+    PlanOutcome, PlanStats, Planner, Problem, Regrasp, Segment, SmoothingStats, Timings,
+};
+pub use rmp::{Fallback, RmpConfig, RmpReport, RmpStats, RmpStatus, poses_at, smooth_segment};
+pub use validate::{
+    ArmFailure, ContactRecord, ObjectPathFailure, ObjectPathStats, PlanFailure,
+    PlanValidationConfig, PlanValidationStats, ValidationConfig, check_object_path, check_plan,
+};

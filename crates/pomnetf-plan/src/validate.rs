@@ -5,14 +5,28 @@
 //!   the object's collision geometry against the scene, inside the workspace, and the endpoints
 //!   within tolerance of the start and goal.
 //!
+//! - [`check_plan`]: a whole [`Plan`] of a [`Problem`]: its structure (segments joined at
+//!   their ends, one regrasp between consecutive segments, grasps of the problem), the object
+//!   path as above, each segment's joint path (limits, continuity, the arm and the held object
+//!   collision-free, by [`check_joint_path`] with [`Attached`]), the hand following the object
+//!   (the tool frame at each waypoint within a tolerance of `world_from_obj * obj_from_grasp`),
+//!   and each regrasp's transit (limits, continuity, the arm collision-free with the hand free,
+//!   and the arm's links other than the hand clear of the object resting at the regrasp pose).
+//!
 //! The checks are independent of how a path was found: a plan is successful only if it passes.
 
 use pomnetf_geometry::distance::signed_distance;
+use pomnetf_geometry::math::Isometry3;
 use pomnetf_geometry::{Object, Pose, PoseMetric, Real, Scene};
-use serde::Serialize;
+use pomnetf_kinematics::collision::{CollisionWorkspace, check_q};
+use pomnetf_kinematics::path::{PathFailure, PathFailureKind};
+use pomnetf_kinematics::{Attached, Contact, PathCheck, PathCheckConfig, Robot, check_joint_path};
+use serde::{Deserialize, Serialize};
+
+use crate::plan::{Plan, Problem, Segment, join_segments};
 
 /// Settings of the validator; every default is documented.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ValidationConfig {
     /// Largest translation (m) between checked poses. Default: 0.002.
@@ -41,7 +55,7 @@ impl Default for ValidationConfig {
 }
 
 /// Why an object path is invalid.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum ObjectPathFailure {
     /// The path has no poses.
@@ -79,7 +93,7 @@ pub enum ObjectPathFailure {
 }
 
 /// A valid object path's measures.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ObjectPathStats {
     /// Metric length (m, angles weighted by the metric) along the path.
     pub length: Real,
@@ -155,6 +169,426 @@ pub fn check_object_path(
     }
     let (length, translation_length, rotation_length) = path_lengths(poses, metric);
     Ok(ObjectPathStats { length, translation_length, rotation_length, min_clearance, checked })
+}
+
+/// Settings of [`check_plan`]; every default is documented.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlanValidationConfig {
+    /// The object path check. Default: `ValidationConfig::default()` (2 mm, 1 degree steps;
+    /// endpoints within 1 mm and 0.01 rad).
+    pub object: ValidationConfig,
+    /// The joint path checks of segments and transits. Default: `PathCheckConfig::default()`
+    /// (continuity bound 0.5 rad per waypoint, collisions every 0.005 rad).
+    pub arm: PathCheckConfig,
+    /// Largest distance between the tool frame's origin and where the grasp puts it on the
+    /// object path, at every waypoint, m. Default: 0.005.
+    pub hand_translation: Real,
+    /// Largest rotation between the tool frame and where the grasp puts it, rad.
+    /// Default: 0.05 (about 3 degrees).
+    pub hand_rotation: Real,
+    /// Largest difference between a recorded grasp and the problem's grasp of that index, and
+    /// between a transit's ends and the segments' configurations (m, rad). Default: 1e-6.
+    pub match_tolerance: Real,
+}
+
+impl Default for PlanValidationConfig {
+    fn default() -> PlanValidationConfig {
+        PlanValidationConfig {
+            object: ValidationConfig::default(),
+            arm: PathCheckConfig::default(),
+            hand_translation: 0.005,
+            hand_rotation: 0.05,
+            match_tolerance: 1e-6,
+        }
+    }
+}
+
+/// Why a plan is invalid: the first violation [`check_plan`] found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum PlanFailure {
+    /// The plan has no segment.
+    NoSegments,
+    /// A segment has no waypoint, or not one configuration per object pose.
+    SegmentLength {
+        /// The segment.
+        segment: usize,
+        /// Its object poses.
+        poses: usize,
+        /// Its configurations.
+        configurations: usize,
+    },
+    /// `object_path` is not the segments' object paths joined.
+    ObjectPathMismatch,
+    /// A segment's grasp is not the problem's grasp of that index.
+    GraspMismatch {
+        /// The segment.
+        segment: usize,
+        /// The grasp index it records.
+        index: usize,
+    },
+    /// Not one regrasp between each two consecutive segments.
+    RegraspCount {
+        /// Segments minus one.
+        expected: usize,
+        /// Regrasps in the plan.
+        got: usize,
+    },
+    /// A regrasp does not join its segments: wrong segment indices, a pose that is not where
+    /// one segment ends and the next starts, or a transit that does not start and end at the
+    /// segments' configurations there.
+    RegraspMismatch {
+        /// The regrasp.
+        regrasp: usize,
+    },
+    /// The object path is invalid.
+    ObjectPath {
+        /// The first violation.
+        failure: ObjectPathFailure,
+    },
+    /// A segment's joint path is invalid (the arm or the held object).
+    Arm {
+        /// The segment.
+        segment: usize,
+        /// The first failing waypoint (for a collision inside a step: the step's end).
+        waypoint: usize,
+        /// What is wrong.
+        failure: ArmFailure,
+    },
+    /// The hand leaves the object path: the tool frame is too far from
+    /// `world_from_obj * obj_from_grasp`.
+    HandOffPath {
+        /// The segment.
+        segment: usize,
+        /// The waypoint.
+        waypoint: usize,
+        /// Distance of the tool frame's origin, m.
+        translation: Real,
+        /// Rotation angle, rad.
+        rotation: Real,
+    },
+    /// A regrasp's transit is invalid.
+    Transit {
+        /// The regrasp.
+        regrasp: usize,
+        /// The first failing waypoint of the transit.
+        waypoint: usize,
+        /// What is wrong.
+        failure: ArmFailure,
+    },
+}
+
+/// What is wrong with a joint path (the serializable form of the kinematics crate's
+/// `PathFailureKind`, joints and links by name).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum ArmFailure {
+    /// A configuration without one value per chain joint.
+    WrongLength {
+        /// The robot's number of chain joints.
+        expected: usize,
+        /// The configuration's length.
+        got: usize,
+    },
+    /// A value is not finite.
+    NonFinite {
+        /// The joint.
+        joint: String,
+    },
+    /// A value lies outside its joint's limits.
+    Limit {
+        /// The joint.
+        joint: String,
+        /// The value, rad or m.
+        value: Real,
+        /// The lower limit, rad or m.
+        lower: Real,
+        /// The upper limit, rad or m.
+        upper: Real,
+    },
+    /// A joint moves more than the continuity bound between consecutive waypoints.
+    Jump {
+        /// The joint.
+        joint: String,
+        /// Its change, rad or m.
+        delta: Real,
+        /// The bound, rad or m.
+        max: Real,
+    },
+    /// A collision.
+    Collision {
+        /// Where along the step from the previous waypoint, in (0, 1] (0 at waypoint 0).
+        s: Real,
+        /// What touches what.
+        contact: ContactRecord,
+    },
+}
+
+/// Two things in contact, by name.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum ContactRecord {
+    /// A link touches an obstacle.
+    LinkObstacle {
+        /// The link.
+        link: String,
+        /// The obstacle.
+        obstacle: String,
+    },
+    /// Two links touch.
+    SelfCollision {
+        /// One link.
+        a: String,
+        /// The other.
+        b: String,
+    },
+    /// The object (held, or resting at a regrasp pose) touches an obstacle.
+    ObjectObstacle {
+        /// The obstacle.
+        obstacle: String,
+    },
+    /// The object (held, or resting at a regrasp pose) touches a link other than the hand's.
+    ObjectLink {
+        /// The link.
+        link: String,
+    },
+}
+
+/// A valid plan's measures.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlanValidationStats {
+    /// The object path's.
+    pub object: ObjectPathStats,
+    /// Segment waypoints checked.
+    pub arm_waypoints: usize,
+    /// Transit waypoints checked.
+    pub transit_waypoints: usize,
+    /// Largest distance of the tool frame from where the grasp puts it, m.
+    pub max_hand_translation: Real,
+    /// Largest rotation of the tool frame from where the grasp puts it, rad.
+    pub max_hand_rotation: Real,
+}
+
+/// Checks `plan` as a solution of `problem` (see the module doc); the first violation, or the
+/// plan's measures.
+pub fn check_plan(
+    problem: &Problem<'_>,
+    plan: &Plan,
+    cfg: &PlanValidationConfig,
+) -> Result<PlanValidationStats, PlanFailure> {
+    let (scene, object, robot) = (problem.scene(), problem.object(), problem.robot());
+    if plan.segments.is_empty() {
+        return Err(PlanFailure::NoSegments);
+    }
+    for (segment, s) in plan.segments.iter().enumerate() {
+        let (poses, configurations) = (s.object_path.len(), s.joint_path.len());
+        if poses == 0 || poses != configurations {
+            return Err(PlanFailure::SegmentLength { segment, poses, configurations });
+        }
+        let index = s.grasp.index;
+        let matches = problem.grasps().get(index).is_some_and(|g| {
+            let want = Pose::from_isometry(&g.obj_from_grasp);
+            want.translation_distance(&s.grasp.obj_from_grasp) <= cfg.match_tolerance
+                && want.rotation_angle(&s.grasp.obj_from_grasp) <= cfg.match_tolerance
+        });
+        if !matches {
+            return Err(PlanFailure::GraspMismatch { segment, index });
+        }
+    }
+    let joined = join_segments(&plan.segments);
+    let same_pose = |a: &Pose, b: &Pose| {
+        a.translation_distance(b) <= cfg.match_tolerance
+            && a.rotation_angle(b) <= cfg.match_tolerance
+    };
+    if joined.len() != plan.object_path.len()
+        || joined.iter().zip(&plan.object_path).any(|(a, b)| !same_pose(a, b))
+    {
+        return Err(PlanFailure::ObjectPathMismatch);
+    }
+    let expected = plan.segments.len() - 1;
+    if plan.regrasps.len() != expected {
+        return Err(PlanFailure::RegraspCount { expected, got: plan.regrasps.len() });
+    }
+    let same_q = |a: &[Real], b: &[Real]| {
+        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= cfg.match_tolerance)
+    };
+    for (regrasp, r) in plan.regrasps.iter().enumerate() {
+        let (before, after) = (&plan.segments[regrasp], &plan.segments[regrasp + 1]);
+        let (end_pose, start_pose) = (before.object_path.last(), after.object_path.first());
+        let ok = r.before == regrasp
+            && r.after == regrasp + 1
+            && end_pose.is_some_and(|p| same_pose(p, &r.pose))
+            && start_pose.is_some_and(|p| same_pose(p, &r.pose))
+            && r.transit.len() >= 2
+            && same_q(&r.transit[0], before.joint_path.last().expect("checked non-empty"))
+            && same_q(r.transit.last().expect("checked"), &after.joint_path[0]);
+        if !ok {
+            return Err(PlanFailure::RegraspMismatch { regrasp });
+        }
+    }
+    let object_stats = check_object_path(
+        scene,
+        object,
+        &plan.object_path,
+        problem.start(),
+        problem.goal(),
+        &PoseMetric::default(),
+        &cfg.object,
+    )
+    .map_err(|failure| PlanFailure::ObjectPath { failure })?;
+    let (mut max_hand_translation, mut max_hand_rotation): (Real, Real) = (0.0, 0.0);
+    let mut arm_waypoints = 0;
+    for (segment, s) in plan.segments.iter().enumerate() {
+        let (translation, rotation) = check_segment(problem, segment, s, cfg)?;
+        max_hand_translation = max_hand_translation.max(translation);
+        max_hand_rotation = max_hand_rotation.max(rotation);
+        arm_waypoints += s.joint_path.len();
+    }
+    let mut transit_waypoints = 0;
+    for (regrasp, r) in plan.regrasps.iter().enumerate() {
+        check_transit(robot, scene, object, &r.pose, &r.transit, &cfg.arm)
+            .map_err(|(waypoint, failure)| PlanFailure::Transit { regrasp, waypoint, failure })?;
+        transit_waypoints += r.transit.len();
+    }
+    Ok(PlanValidationStats {
+        object: object_stats,
+        arm_waypoints,
+        transit_waypoints,
+        max_hand_translation,
+        max_hand_rotation,
+    })
+}
+
+/// Checks segment number `index` of a plan alone: as many configurations as object poses, its
+/// joint path with the object attached by its grasp ([`check_joint_path`]: limits,
+/// continuity, arm and held object collision-free), and the hand following the object (the
+/// tool frame within `hand_translation` and `hand_rotation` of `world_from_obj *
+/// obj_from_grasp` at every waypoint). Returns the largest hand deviation (m, rad). The object
+/// path itself and the grasp's origin are checked by [`check_plan`].
+pub fn check_segment(
+    problem: &Problem<'_>,
+    index: usize,
+    segment: &Segment,
+    cfg: &PlanValidationConfig,
+) -> Result<(Real, Real), PlanFailure> {
+    let (scene, object, robot) = (problem.scene(), problem.object(), problem.robot());
+    let (poses, configurations) = (segment.object_path.len(), segment.joint_path.len());
+    if poses == 0 || poses != configurations {
+        return Err(PlanFailure::SegmentLength { segment: index, poses, configurations });
+    }
+    let obj_from_grasp = segment.grasp.obj_from_grasp.to_isometry();
+    let attached = Attached { object, tool_from_obj: obj_from_grasp.inverse() };
+    if let PathCheck::Invalid(f) =
+        check_joint_path(robot, scene, &segment.joint_path, Some(&attached), &cfg.arm)
+    {
+        let (waypoint, failure) = arm_failure(robot, scene, &f);
+        return Err(PlanFailure::Arm { segment: index, waypoint, failure });
+    }
+    let mut frames = vec![Isometry3::identity(); robot.n_frames()];
+    let (mut max_translation, mut max_rotation): (Real, Real) = (0.0, 0.0);
+    for (waypoint, (pose, q)) in segment.object_path.iter().zip(&segment.joint_path).enumerate() {
+        pomnetf_kinematics::fk_into(robot, q, &mut frames);
+        let world_from_tool = scene.world_from_base * frames[robot.tool()];
+        let want = pose.to_isometry() * obj_from_grasp;
+        let translation = (world_from_tool.translation.vector - want.translation.vector).norm();
+        let rotation = world_from_tool.rotation.angle_to(&want.rotation);
+        max_translation = max_translation.max(translation);
+        max_rotation = max_rotation.max(rotation);
+        if translation > cfg.hand_translation || rotation > cfg.hand_rotation {
+            return Err(PlanFailure::HandOffPath {
+                segment: index,
+                waypoint,
+                translation,
+                rotation,
+            });
+        }
+    }
+    Ok((max_translation, max_rotation))
+}
+
+/// Checks a transit: the arm with the hand free along `path` (limits, continuity, collisions
+/// with the scene and itself, by [`check_joint_path`]), then the arm's links other than the
+/// hand against the object resting at `rest` at every configuration checked (the hand's
+/// own links touch the object at both ends and are not checked against it).
+pub fn check_transit(
+    robot: &Robot,
+    scene: &Scene,
+    object: &Object,
+    rest: &Pose,
+    path: &[Vec<Real>],
+    cfg: &PathCheckConfig,
+) -> Result<(), (usize, ArmFailure)> {
+    if let PathCheck::Invalid(f) = check_joint_path(robot, scene, path, None, cfg) {
+        return Err(arm_failure(robot, scene, &f));
+    }
+    let base_from_obj = scene.world_from_base.inverse() * rest.to_isometry();
+    let mut ws = CollisionWorkspace::new(robot);
+    let mut frames = vec![Isometry3::identity(); robot.n_frames()];
+    let mut q = vec![0.0; robot.dof()];
+    // Only the resting object is new here: the attached-object trick places it at `rest` for
+    // each configuration (tool_from_obj = tool_from_base * base_from_obj).
+    let no_self = pomnetf_kinematics::CollisionConfig { self_collision: false, ..cfg.collision };
+    for (index, waypoint) in path.iter().enumerate() {
+        let prev = if index == 0 { waypoint } else { &path[index - 1] };
+        let largest = waypoint.iter().zip(prev).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
+        let steps =
+            if index == 0 { 1 } else { ((largest / cfg.resolution).ceil() as usize).max(1) };
+        for step in 1..=steps {
+            let s = step as Real / steps as Real;
+            for (v, (a, b)) in q.iter_mut().zip(prev.iter().zip(waypoint)) {
+                *v = a + (b - a) * s;
+            }
+            pomnetf_kinematics::fk_into(robot, &q, &mut frames);
+            let tool_from_obj = frames[robot.tool()].inverse() * base_from_obj;
+            let resting = Attached { object, tool_from_obj };
+            if let Some(contact) = check_q(robot, scene, &q, Some(&resting), &no_self, &mut ws) {
+                let s = if index == 0 { 0.0 } else { s };
+                let contact = contact_record(robot, scene, &contact);
+                return Err((index, ArmFailure::Collision { s, contact }));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The serializable form of a joint path failure: its waypoint and what is wrong.
+pub fn arm_failure(robot: &Robot, scene: &Scene, f: &PathFailure) -> (usize, ArmFailure) {
+    let joint =
+        |j: usize| robot.joints().get(j).map_or_else(|| format!("#{j}"), |j| j.name.clone());
+    let failure = match &f.kind {
+        PathFailureKind::WrongLength { expected, got } => {
+            ArmFailure::WrongLength { expected: *expected, got: *got }
+        }
+        PathFailureKind::NotFinite { joint: j } => ArmFailure::NonFinite { joint: joint(*j) },
+        PathFailureKind::Limit { joint: j, value, lower, upper } => {
+            ArmFailure::Limit { joint: joint(*j), value: *value, lower: *lower, upper: *upper }
+        }
+        PathFailureKind::Jump { joint: j, delta, max } => {
+            ArmFailure::Jump { joint: joint(*j), delta: *delta, max: *max }
+        }
+        PathFailureKind::Collision { s, contact } => {
+            ArmFailure::Collision { s: *s, contact: contact_record(robot, scene, contact) }
+        }
+    };
+    (f.index, failure)
+}
+
+/// A contact by names.
+pub fn contact_record(robot: &Robot, scene: &Scene, contact: &Contact) -> ContactRecord {
+    let link = |k: usize| robot.frames().get(k).map_or_else(|| format!("#{k}"), |f| f.name.clone());
+    let obstacle =
+        |o: usize| scene.obstacles().get(o).map_or_else(|| format!("#{o}"), |o| o.name.clone());
+    match *contact {
+        Contact::LinkObstacle { link: l, obstacle: o } => {
+            ContactRecord::LinkObstacle { link: link(l), obstacle: obstacle(o) }
+        }
+        Contact::SelfCollision { a, b } => ContactRecord::SelfCollision { a: link(a), b: link(b) },
+        Contact::AttachedObstacle { obstacle: o } => {
+            ContactRecord::ObjectObstacle { obstacle: obstacle(o) }
+        }
+        Contact::AttachedLink { link: l } => ContactRecord::ObjectLink { link: link(l) },
+    }
 }
 
 #[cfg(test)]

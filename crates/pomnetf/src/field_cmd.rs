@@ -5,9 +5,9 @@ use std::path::Path;
 use anyhow::{Context, bail};
 use pomnetf_field::eval::FieldEvaluator;
 use pomnetf_field::train::{TrainConfig, Variant, train};
-use pomnetf_geometry::dataset::{self, Dataset, DatasetConfig};
+use pomnetf_geometry::dataset::{self, DatasetConfig};
 use pomnetf_geometry::sample::PairSamplerConfig;
-use pomnetf_geometry::{AlwaysReachable, Object, Pose, Scene, TimeField};
+use pomnetf_geometry::{Object, Pose, Scene, TimeField};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
@@ -66,7 +66,8 @@ pub(crate) fn run_train(args: &TrainArgs<'_>) -> anyhow::Result<Value> {
     }
     std::fs::create_dir_all(args.out).with_context(|| format!("{}", args.out.display()))?;
     let data_path = args.out.join("data.safetensors");
-    let (data, reused) = dataset_for(args.scene, args.objects, &data_cfg, &data_path)?;
+    let (data, reused) =
+        pomnetf_bench::fixture::dataset_for(args.scene, args.objects, &data_cfg, &data_path, true)?;
     let report = train(args.scene, &data, &cfg, args.out, args.resume, true)?;
     let curve = args.out.join("loss.png");
     let title = format!("{} on {}: {:?}", args.scene.name, data.header.objects.len(), cfg.variant);
@@ -95,29 +96,6 @@ pub(crate) fn run_train(args: &TrainArgs<'_>) -> anyhow::Result<Value> {
     dataset::write_atomic(&report_path, text.as_bytes())
         .with_context(|| format!("{}", report_path.display()))?;
     Ok(summary)
-}
-
-/// The dataset at `path` when it was made from these inputs, else a new one written there.
-fn dataset_for(
-    scene: &Scene,
-    objects: &[Object],
-    cfg: &DatasetConfig,
-    path: &Path,
-) -> anyhow::Result<(Dataset, bool)> {
-    if let Some(data) = path.exists().then(|| dataset::read(path).ok()).flatten() {
-        let h = &data.header;
-        let same_objects = h.objects.len() == objects.len()
-            && h.objects
-                .iter()
-                .zip(objects)
-                .all(|(e, o)| e.name == o.name && e.digest == o.digest());
-        if h.scene_digest == scene.digest() && same_objects && h.config == *cfg {
-            return Ok((data, true));
-        }
-    }
-    let data = dataset::generate(scene, objects, &AlwaysReachable, cfg, true);
-    dataset::write(path, &data)?;
-    Ok((data, false))
 }
 
 /// Reads a JSON list of pose pairs `[[x, y, z, roll, pitch, yaw], [..]]`.

@@ -19,10 +19,13 @@ use serde_json::{Value, json};
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 mod field_cmd;
+mod field_eval;
 mod field_render;
 mod grasp_cmd;
 mod grasp_render;
 mod kin_cmd;
+mod plan_cmd;
+mod plan_render;
 mod plots;
 mod render;
 mod report;
@@ -132,6 +135,9 @@ enum Command {
     },
     /// Scored antipodal grasps of the Panda hand on an object (tcp poses in the object frame).
     Grasps(grasp_cmd::GraspsArgs),
+    /// Plans one query with a trained field: object path (Eq. 13), OManip with regrasps (Alg. 1),
+    /// RMP smoothing and validation; the plan JSON to --out, a summary on stdout.
+    Plan(plan_cmd::PlanArgs),
 }
 
 /// How a mesh file becomes collision geometry.
@@ -170,6 +176,9 @@ enum FieldCommand {
         #[arg(long)]
         pairs: PathBuf,
     },
+    /// Object paths by the flow (Eq. 13) on seeded random queries, checked by the shared
+    /// validator, beside the straight line: success rate, lengths, flow time.
+    Eval(field_eval::EvalArgs),
 }
 
 #[derive(Debug, Subcommand)]
@@ -186,6 +195,9 @@ enum SceneCommand {
 enum RenderCommand {
     /// Three orthographic views of an object with its best grasps (palm and finger boxes).
     Grasps(grasp_cmd::RenderGraspsArgs),
+    /// Three orthographic views of a plan: the object's path and outlines, the regrasp poses,
+    /// the arm at a few configurations, in its scene.
+    Plan(plan_render::RenderPlanArgs),
     /// Three orthographic views of a scene, with an object drawn at the given poses.
     Scene {
         /// A built-in scene or a scene TOML file.
@@ -249,7 +261,11 @@ fn main() -> ExitCode {
 fn run(command: Command) -> anyhow::Result<Value> {
     match command {
         Command::Grasps(args) => grasp_cmd::run_grasps(&args),
+        Command::Plan(args) => plan_cmd::run_plan(&args),
         Command::Render { command: RenderCommand::Grasps(args) } => grasp_cmd::run_render(&args),
+        Command::Render { command: RenderCommand::Plan(args) } => {
+            plan_render::run_render_plan(&args)
+        }
         Command::Speed { scene, object, poses, collision } => {
             speed(&scene, &object, &poses, collision)
         }
@@ -307,6 +323,7 @@ fn run(command: Command) -> anyhow::Result<Value> {
         Command::Field { command: FieldCommand::Query { checkpoint, object, pairs } } => {
             field_cmd::run_query(&checkpoint, &load_object(&object, Collision::Hull)?, &pairs)
         }
+        Command::Field { command: FieldCommand::Eval(args) } => field_eval::run_eval(&args),
         Command::Fk(args) => kin_cmd::run_fk(&args),
         Command::Ik(args) => kin_cmd::run_ik(&args),
         Command::Reach(args) => kin_cmd::run_reach(&args),

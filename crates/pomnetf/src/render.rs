@@ -20,7 +20,8 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{FontStyle, register_font};
-use pomnetf_geometry::math::{Point3, Real, Vector3};
+use pomnetf_geometry::math::{Isometry3, Point3, Real, Vector3};
+use pomnetf_geometry::parry::shape::SharedShape;
 use pomnetf_geometry::{Object, Pose, Scene};
 
 /// Objects to draw: each object at each of its poses.
@@ -33,16 +34,16 @@ pub(crate) struct Placed<'a> {
 }
 
 /// Picture size in pixels.
-const WIDTH: u32 = 1800;
-const HEIGHT: u32 = 650;
+pub(crate) const WIDTH: u32 = 1800;
+pub(crate) const HEIGHT: u32 = 650;
 /// Height of the strip with the picture's title.
-const TITLE_H: u32 = 40;
+pub(crate) const TITLE_H: u32 = 40;
 /// Width of the legend column on the right.
-const LEGEND_W: u32 = 250;
+pub(crate) const LEGEND_W: u32 = 250;
 /// Height of the strip with a view's title.
-const PANEL_TITLE_H: u32 = 26;
+pub(crate) const PANEL_TITLE_H: u32 = 26;
 /// Margins of a view's chart; the right one leaves room for the last tick label.
-const MARGIN: u32 = 10;
+pub(crate) const MARGIN: u32 = 10;
 const MARGIN_RIGHT: u32 = 24;
 /// Sizes of the tick label areas below and left of a view's plot.
 const X_LABEL_AREA: u32 = 44;
@@ -56,12 +57,12 @@ const BASE_MARGIN: Real = 0.06;
 const ROUND_SEGMENTS: u32 = 24;
 
 /// The font family every text uses; DejaVu Sans is registered under this name.
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
-const OBSTACLE_COLOR: RGBColor = RGBColor(105, 105, 115);
-const SUPPORT_COLOR: RGBColor = RGBColor(0, 120, 110);
-const WORKSPACE_COLOR: RGBColor = RGBColor(30, 30, 30);
-const BASE_COLOR: RGBColor = RGBColor(0, 0, 0);
+pub(crate) const OBSTACLE_COLOR: RGBColor = RGBColor(105, 105, 115);
+pub(crate) const SUPPORT_COLOR: RGBColor = RGBColor(0, 120, 110);
+pub(crate) const WORKSPACE_COLOR: RGBColor = RGBColor(30, 30, 30);
+pub(crate) const BASE_COLOR: RGBColor = RGBColor(0, 0, 0);
 /// Colors of the objects, in order, repeating (Tableau 10 without its gray and cyan).
 const OBJECT_COLORS: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
@@ -76,14 +77,35 @@ const OBJECT_COLORS: [RGBColor; 8] = [
 
 /// Draws `scene` with the placed objects into `out` (PNG for .png, SVG for .svg).
 pub(crate) fn render_scene(scene: &Scene, placed: &[Placed<'_>], out: &Path) -> anyhow::Result<()> {
+    check_picture_path(out)?;
+    let picture =
+        Picture::new(scene, placed).with_context(|| format!("cannot draw {}", out.display()))?;
+    write_picture(&picture, out)
+}
+
+/// A picture of [`WIDTH`] x [`HEIGHT`] pixels that draws itself on any plotters backend.
+pub(crate) trait Drawing {
+    /// Draws the whole picture on `root`.
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
+    where
+        DB::ErrorType: 'static;
+}
+
+/// Refuses an output path that is neither .png nor .svg.
+pub(crate) fn check_picture_path(out: &Path) -> anyhow::Result<()> {
     let extension = out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     if !matches!(extension.as_deref(), Some("png" | "svg")) {
         bail!("cannot draw {}: unknown picture format (use .png or .svg)", out.display());
     }
+    Ok(())
+}
+
+/// Draws `picture` into `out`: SVG for .svg, PNG otherwise (see [`check_picture_path`]).
+pub(crate) fn write_picture(picture: &impl Drawing, out: &Path) -> anyhow::Result<()> {
+    check_picture_path(out)?;
     register_fonts().with_context(|| format!("cannot draw {}", out.display()))?;
-    let picture =
-        Picture::new(scene, placed).with_context(|| format!("cannot draw {}", out.display()))?;
-    if extension.as_deref() == Some("svg") {
+    let svg_out = out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    if svg_out.as_deref() == Some("svg") {
         let mut svg = String::new();
         {
             let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
@@ -125,7 +147,7 @@ pub(crate) fn register_fonts() -> anyhow::Result<()> {
 
 /// Who a convex piece belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Owner {
+pub(crate) enum Owner {
     Obstacle,
     /// A placed object (index into the placed objects) at one of its poses (index into its
     /// finite poses).
@@ -133,36 +155,43 @@ enum Owner {
         index: usize,
         pose: usize,
     },
+    /// A link of a robot drawn at one of its configurations (index into the configurations).
+    Link {
+        arm: usize,
+    },
 }
 
 /// One convex piece of an obstacle or of a placed object, world frame.
 #[derive(Debug)]
-struct Piece {
-    owner: Owner,
-    vertices: Vec<Point3<Real>>,
+pub(crate) struct Piece {
+    pub(crate) owner: Owner,
+    pub(crate) vertices: Vec<Point3<Real>>,
 }
 
+/// The plotting area of a view: world view coordinates, meters.
+pub(crate) type ViewArea<DB> = DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
 /// A point of a view: (horizontal, vertical), meters.
-type P2 = (Real, Real);
+pub(crate) type P2 = (Real, Real);
 
 /// An axis-aligned rectangle of a view, meters.
 #[derive(Debug, Clone, Copy)]
-struct Rect {
-    x0: Real,
-    x1: Real,
-    y0: Real,
-    y1: Real,
+pub(crate) struct Rect {
+    pub(crate) x0: Real,
+    pub(crate) x1: Real,
+    pub(crate) y0: Real,
+    pub(crate) y1: Real,
 }
 
 impl Rect {
-    fn contains(&self, p: P2) -> bool {
+    pub(crate) fn contains(&self, p: P2) -> bool {
         (self.x0..=self.x1).contains(&p.0) && (self.y0..=self.y1).contains(&p.1)
     }
 }
 
 /// The three orthographic views.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum View {
+pub(crate) enum View {
     /// x right, y up, looking down -z.
     Top,
     /// x right, z up, looking along +y.
@@ -172,10 +201,10 @@ enum View {
 }
 
 impl View {
-    const ALL: [View; 3] = [View::Top, View::Front, View::Side];
+    pub(crate) const ALL: [View; 3] = [View::Top, View::Front, View::Side];
 
     /// The view's coordinates of a world point.
-    fn project(self, p: &Point3<Real>) -> P2 {
+    pub(crate) fn project(self, p: &Point3<Real>) -> P2 {
         match self {
             View::Top => (p.x, p.y),
             View::Front => (p.x, p.z),
@@ -184,7 +213,7 @@ impl View {
     }
 
     /// Distance along the viewing direction: larger is farther from the viewer.
-    fn depth(self, p: &Point3<Real>) -> Real {
+    pub(crate) fn depth(self, p: &Point3<Real>) -> Real {
         match self {
             View::Top => -p.z,
             View::Front => p.y,
@@ -193,12 +222,12 @@ impl View {
     }
 
     /// The range of the view's coordinates over a world box.
-    fn rect(self, lo: &Point3<Real>, hi: &Point3<Real>) -> Rect {
+    pub(crate) fn rect(self, lo: &Point3<Real>, hi: &Point3<Real>) -> Rect {
         let (a, b) = (self.project(lo), self.project(hi));
         Rect { x0: a.0.min(b.0), x1: a.0.max(b.0), y0: a.1.min(b.1), y1: a.1.max(b.1) }
     }
 
-    fn title(self) -> &'static str {
+    pub(crate) fn title(self) -> &'static str {
         match self {
             View::Top => "top view (x-y), looking down -z",
             View::Front => "front view (x-z), looking along +y",
@@ -206,7 +235,7 @@ impl View {
         }
     }
 
-    fn axis_names(self) -> (&'static str, &'static str) {
+    pub(crate) fn axis_names(self) -> (&'static str, &'static str) {
         match self {
             View::Top => ("x [m]", "y [m]"),
             View::Front => ("x [m]", "z [m]"),
@@ -215,7 +244,7 @@ impl View {
     }
 
     /// The world coordinate shown by a horizontal view coordinate.
-    fn horizontal_label(self, h: Real) -> Real {
+    pub(crate) fn horizontal_label(self, h: Real) -> Real {
         if self == View::Side { -h } else { h }
     }
 }
@@ -239,48 +268,9 @@ impl<'a> Picture<'a> {
             .iter()
             .map(|p| (p.object, p.poses.iter().filter(|q| q.is_finite()).copied().collect()))
             .collect();
-        let ws = &scene.workspace;
-        let margin = Vector3::repeat(VIEW_MARGIN);
-        let (mut lo, mut hi) = (ws.mins - margin, ws.maxs + margin);
-        if !(0..3).all(|i| lo[i].is_finite() && hi[i].is_finite() && lo[i] <= hi[i]) {
-            bail!(
-                "scene {} has invalid workspace bounds {:?} to {:?}",
-                scene.name,
-                ws.mins.coords.as_slice(),
-                ws.maxs.coords.as_slice()
-            );
-        }
-        // The views reach the robot base too (objects outside the workspace are clipped: one
-        // stray pose must not shrink the picture).
-        let base = Point3::from(scene.world_from_base.translation.vector);
-        if base.iter().all(|v| v.is_finite()) {
-            lo = lo.inf(&(base - Vector3::repeat(BASE_MARGIN)));
-            hi = hi.sup(&(base + Vector3::repeat(BASE_MARGIN)));
-        }
+        let (lo, hi) = scene_box(scene)?;
         let pieces = collect_pieces(scene, &objects);
         Ok(Picture { scene, objects, pieces, lo, hi })
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
-    where
-        DB::ErrorType: 'static,
-    {
-        root.fill(&WHITE)?;
-        let (title_area, body) = root.split_vertically(TITLE_H);
-        let title = title_text(self.scene);
-        let title_style = TextStyle::from((FONT, 22, FontStyle::Bold).into_font())
-            .pos(Pos::new(HPos::Center, VPos::Center));
-        title_area.draw_text(&title, &title_style, (WIDTH as i32 / 2, TITLE_H as i32 / 2))?;
-
-        let (views_area, legend_area) = body.split_horizontally(WIDTH - LEGEND_W);
-        let layout = Layout::new(&self.lo, &self.hi);
-        let breaks = [layout.widths[0] as i32, (layout.widths[0] + layout.widths[1]) as i32];
-        let panels = views_area.split_by_breakpoints(breaks, [] as [i32; 0]);
-        for (panel, view) in panels.iter().zip(View::ALL) {
-            self.draw_view(panel, view, &layout)?;
-        }
-        self.draw_legend(&legend_area, layout.scale)?;
-        Ok(())
     }
 
     fn draw_view<DB: DrawingBackend>(
@@ -292,87 +282,10 @@ impl<'a> Picture<'a> {
     where
         DB::ErrorType: 'static,
     {
-        let (title_area, chart_area) = panel.split_vertically(PANEL_TITLE_H);
-        let (panel_w, _) = title_area.dim_in_pixel();
         let panel_title = format!("{}: {}", self.scene.name, view.title());
-        let style =
-            TextStyle::from((FONT, 16).into_font()).pos(Pos::new(HPos::Center, VPos::Center));
-        let center_x =
-            (MARGIN + Y_LABEL_AREA + panel_w.saturating_sub(MARGIN + Y_LABEL_AREA) / 2) as i32;
-        title_area.draw_text(&panel_title, &style, (center_x, PANEL_TITLE_H as i32 / 2))?;
-
-        // The plot's size in pixels, and the ranges that give it exactly `layout.scale` px per
-        // meter on both axes, centered on the box the view must show.
-        let (w, h) = chart_area.dim_in_pixel();
-        let plot_w = w.saturating_sub(MARGIN + MARGIN_RIGHT + Y_LABEL_AREA).max(1);
-        let plot_h = h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(1);
-        let need = view.rect(&self.lo, &self.hi);
-        let (cx, cy) = ((need.x0 + need.x1) / 2.0, (need.y0 + need.y1) / 2.0);
-        let (half_w, half_h) =
-            (f64::from(plot_w) / layout.scale / 2.0, f64::from(plot_h) / layout.scale / 2.0);
-        let rect = Rect { x0: cx - half_w, x1: cx + half_w, y0: cy - half_h, y1: cy + half_h };
-
-        let mut chart = ChartBuilder::on(&chart_area)
-            .margin_top(MARGIN)
-            .margin_bottom(MARGIN)
-            .margin_left(MARGIN)
-            .margin_right(MARGIN_RIGHT)
-            .x_label_area_size(X_LABEL_AREA)
-            .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(rect.x0..rect.x1, rect.y0..rect.y1)?;
-        let h_label = |v: &Real| meters(view.horizontal_label(*v));
-        let v_label = |v: &Real| meters(*v);
-        let (h_name, v_name) = view.axis_names();
-        chart
-            .configure_mesh()
-            .x_desc(h_name)
-            .y_desc(v_name)
-            .x_labels((plot_w / 70).clamp(3, 15) as usize)
-            .y_labels((plot_h / 50).clamp(3, 15) as usize)
-            .x_label_formatter(&h_label)
-            .y_label_formatter(&v_label)
-            .label_style((FONT, 13))
-            .axis_desc_style((FONT, 15))
-            .bold_line_style(BLACK.mix(0.08))
-            .light_line_style(TRANSPARENT)
-            .draw()?;
-        let area = chart.plotting_area();
-
-        // Obstacles, farthest first.
-        let mut obstacles: Vec<(Real, Vec<P2>)> = self
-            .pieces
-            .iter()
-            .filter(|piece| piece.owner == Owner::Obstacle)
-            .map(|piece| {
-                let depth = piece.vertices.iter().map(|v| view.depth(v)).sum::<Real>()
-                    / piece.vertices.len().max(1) as Real;
-                (depth, hull(piece.vertices.iter().map(|v| view.project(v)).collect()))
-            })
-            .collect();
-        obstacles.sort_by(|a, b| b.0.total_cmp(&a.0));
-        for (_, outline) in &obstacles {
-            fill_clipped(area, outline, &rect, OBSTACLE_COLOR.mix(0.2), OBSTACLE_COLOR.mix(0.85))?;
-        }
-
-        // Support surfaces: thin outlines (lines when seen edge-on).
-        for support in &self.scene.supports {
-            let [sx, sy] = support.size;
-            let corners: Vec<P2> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
-                .iter()
-                .map(|&(a, b)| {
-                    let local = Point3::new(a * sx / 2.0, b * sy / 2.0, 0.0);
-                    view.project(&(support.world_from_support * local))
-                })
-                .collect();
-            let style = SUPPORT_COLOR.stroke_width(2);
-            outline_clipped(area, &hull(corners), &rect, style, Outline::Closed)?;
-        }
-
-        // Workspace bounds of the object origin.
-        let ws = view.rect(&self.scene.workspace.mins, &self.scene.workspace.maxs);
-        let ws_outline = [(ws.x0, ws.y0), (ws.x1, ws.y0), (ws.x1, ws.y1), (ws.x0, ws.y1)];
-        let style = WORKSPACE_COLOR.stroke_width(1);
-        outline_clipped(area, &ws_outline, &rect, style, Outline::Dashed)?;
+        let (area, rect) = view_chart(panel, view, layout, &self.lo, &self.hi, &panel_title)?;
+        let area = &area;
+        draw_backdrop(area, view, &rect, self.scene, &self.pieces)?;
 
         // Objects at their poses: each convex piece filled and outlined (faintly when an object
         // has many overlapping pieces).
@@ -414,16 +327,7 @@ impl<'a> Picture<'a> {
             }
         }
 
-        // The robot base.
-        let base = view.project(&Point3::from(self.scene.world_from_base.translation.vector));
-        if rect.contains(base) {
-            let style = TextStyle::from((FONT, 13).into_font()).color(&BASE_COLOR);
-            area.draw(
-                &(EmptyElement::at(base)
-                    + TriangleMarker::new((0, 0), 7, BASE_COLOR.filled())
-                    + Text::new("robot base", (9, 4), style)),
-            )?;
-        }
+        draw_base(area, view, &rect, self.scene)?;
         Ok(())
     }
 
@@ -485,6 +389,199 @@ impl<'a> Picture<'a> {
     }
 }
 
+impl Drawing for Picture<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        let (panels, legend_area, layout) =
+            draw_frame(root, &title_text(self.scene), &self.lo, &self.hi)?;
+        for (panel, view) in panels.iter().zip(View::ALL) {
+            self.draw_view(panel, view, &layout)?;
+        }
+        self.draw_legend(&legend_area, layout.scale)?;
+        Ok(())
+    }
+}
+
+/// The world box a picture of `scene` shows: the workspace bounds enlarged by [`VIEW_MARGIN`],
+/// and the robot base.
+pub(crate) fn scene_box(scene: &Scene) -> anyhow::Result<(Point3<Real>, Point3<Real>)> {
+    let ws = &scene.workspace;
+    let margin = Vector3::repeat(VIEW_MARGIN);
+    let (mut lo, mut hi) = (ws.mins - margin, ws.maxs + margin);
+    if !(0..3).all(|i| lo[i].is_finite() && hi[i].is_finite() && lo[i] <= hi[i]) {
+        bail!(
+            "scene {} has invalid workspace bounds {:?} to {:?}",
+            scene.name,
+            ws.mins.coords.as_slice(),
+            ws.maxs.coords.as_slice()
+        );
+    }
+    // The views reach the robot base too (objects outside the workspace are clipped: one
+    // stray pose must not shrink the picture).
+    let base = Point3::from(scene.world_from_base.translation.vector);
+    if base.iter().all(|v| v.is_finite()) {
+        lo = lo.inf(&(base - Vector3::repeat(BASE_MARGIN)));
+        hi = hi.sup(&(base + Vector3::repeat(BASE_MARGIN)));
+    }
+    Ok((lo, hi))
+}
+
+/// Fills `root` white, draws the picture's `title` and splits the rest into the three view
+/// panels (in [`View::ALL`] order) and the legend column, laid out for the world box `lo`-`hi`.
+#[allow(clippy::type_complexity, reason = "the plotters types are what they are")]
+pub(crate) fn draw_frame<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    lo: &Point3<Real>,
+    hi: &Point3<Real>,
+) -> anyhow::Result<(Vec<DrawingArea<DB, Shift>>, DrawingArea<DB, Shift>, Layout)>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let (title_area, body) = root.split_vertically(TITLE_H);
+    let title_style = TextStyle::from((FONT, 22, FontStyle::Bold).into_font())
+        .pos(Pos::new(HPos::Center, VPos::Center));
+    title_area.draw_text(title, &title_style, (WIDTH as i32 / 2, TITLE_H as i32 / 2))?;
+    let (views_area, legend_area) = body.split_horizontally(WIDTH - LEGEND_W);
+    let layout = Layout::new(lo, hi);
+    let breaks = [layout.widths[0] as i32, (layout.widths[0] + layout.widths[1]) as i32];
+    let panels = views_area.split_by_breakpoints(breaks, [] as [i32; 0]);
+    Ok((panels, legend_area, layout))
+}
+
+/// A view's panel: its title above, then the chart with axes and grid at `layout.scale` px per
+/// meter on both axes, centered on the world box `lo`-`hi`. Returns the chart's plotting area
+/// (world view coordinates, meters) and the rectangle it shows.
+pub(crate) fn view_chart<DB: DrawingBackend>(
+    panel: &DrawingArea<DB, Shift>,
+    view: View,
+    layout: &Layout,
+    lo: &Point3<Real>,
+    hi: &Point3<Real>,
+    title: &str,
+) -> anyhow::Result<(ViewArea<DB>, Rect)>
+where
+    DB::ErrorType: 'static,
+{
+    let (title_area, chart_area) = panel.split_vertically(PANEL_TITLE_H);
+    let (panel_w, _) = title_area.dim_in_pixel();
+    let style = TextStyle::from((FONT, 16).into_font()).pos(Pos::new(HPos::Center, VPos::Center));
+    let center_x =
+        (MARGIN + Y_LABEL_AREA + panel_w.saturating_sub(MARGIN + Y_LABEL_AREA) / 2) as i32;
+    title_area.draw_text(title, &style, (center_x, PANEL_TITLE_H as i32 / 2))?;
+
+    // The plot's size in pixels, and the ranges that give it exactly `layout.scale` px per
+    // meter on both axes, centered on the box the view must show.
+    let (w, h) = chart_area.dim_in_pixel();
+    let plot_w = w.saturating_sub(MARGIN + MARGIN_RIGHT + Y_LABEL_AREA).max(1);
+    let plot_h = h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(1);
+    let need = view.rect(lo, hi);
+    let (cx, cy) = ((need.x0 + need.x1) / 2.0, (need.y0 + need.y1) / 2.0);
+    let (half_w, half_h) =
+        (f64::from(plot_w) / layout.scale / 2.0, f64::from(plot_h) / layout.scale / 2.0);
+    let rect = Rect { x0: cx - half_w, x1: cx + half_w, y0: cy - half_h, y1: cy + half_h };
+
+    let mut chart = ChartBuilder::on(&chart_area)
+        .margin_top(MARGIN)
+        .margin_bottom(MARGIN)
+        .margin_left(MARGIN)
+        .margin_right(MARGIN_RIGHT)
+        .x_label_area_size(X_LABEL_AREA)
+        .y_label_area_size(Y_LABEL_AREA)
+        .build_cartesian_2d(rect.x0..rect.x1, rect.y0..rect.y1)?;
+    let h_label = |v: &Real| meters(view.horizontal_label(*v));
+    let v_label = |v: &Real| meters(*v);
+    let (h_name, v_name) = view.axis_names();
+    chart
+        .configure_mesh()
+        .x_desc(h_name)
+        .y_desc(v_name)
+        .x_labels((plot_w / 70).clamp(3, 15) as usize)
+        .y_labels((plot_h / 50).clamp(3, 15) as usize)
+        .x_label_formatter(&h_label)
+        .y_label_formatter(&v_label)
+        .label_style((FONT, 13))
+        .axis_desc_style((FONT, 15))
+        .bold_line_style(BLACK.mix(0.08))
+        .light_line_style(TRANSPARENT)
+        .draw()?;
+    Ok((chart.plotting_area().clone(), rect))
+}
+
+/// The scene's obstacles (the [`Owner::Obstacle`] pieces, filled, farthest first), support
+/// surfaces and workspace bounds in one view.
+pub(crate) fn draw_backdrop<DB: DrawingBackend>(
+    area: &ViewArea<DB>,
+    view: View,
+    rect: &Rect,
+    scene: &Scene,
+    pieces: &[Piece],
+) -> anyhow::Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    // Obstacles, farthest first.
+    let mut obstacles: Vec<(Real, Vec<P2>)> = pieces
+        .iter()
+        .filter(|piece| piece.owner == Owner::Obstacle)
+        .map(|piece| {
+            let depth = piece.vertices.iter().map(|v| view.depth(v)).sum::<Real>()
+                / piece.vertices.len().max(1) as Real;
+            (depth, hull(piece.vertices.iter().map(|v| view.project(v)).collect()))
+        })
+        .collect();
+    obstacles.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for (_, outline) in &obstacles {
+        fill_clipped(area, outline, rect, OBSTACLE_COLOR.mix(0.2), OBSTACLE_COLOR.mix(0.85))?;
+    }
+
+    // Support surfaces: thin outlines (lines when seen edge-on).
+    for support in &scene.supports {
+        let [sx, sy] = support.size;
+        let corners: Vec<P2> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+            .iter()
+            .map(|&(a, b)| {
+                let local = Point3::new(a * sx / 2.0, b * sy / 2.0, 0.0);
+                view.project(&(support.world_from_support * local))
+            })
+            .collect();
+        let style = SUPPORT_COLOR.stroke_width(2);
+        outline_clipped(area, &hull(corners), rect, style, Outline::Closed)?;
+    }
+
+    // Workspace bounds of the object origin.
+    let ws = view.rect(&scene.workspace.mins, &scene.workspace.maxs);
+    let ws_outline = [(ws.x0, ws.y0), (ws.x1, ws.y0), (ws.x1, ws.y1), (ws.x0, ws.y1)];
+    let style = WORKSPACE_COLOR.stroke_width(1);
+    outline_clipped(area, &ws_outline, rect, style, Outline::Dashed)?;
+    Ok(())
+}
+
+/// The robot base, a triangle with its name, in one view.
+pub(crate) fn draw_base<DB: DrawingBackend>(
+    area: &ViewArea<DB>,
+    view: View,
+    rect: &Rect,
+    scene: &Scene,
+) -> anyhow::Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let base = view.project(&Point3::from(scene.world_from_base.translation.vector));
+    if rect.contains(base) {
+        let style = TextStyle::from((FONT, 13).into_font()).color(&BASE_COLOR);
+        area.draw(
+            &(EmptyElement::at(base)
+                + TriangleMarker::new((0, 0), 7, BASE_COLOR.filled())
+                + Text::new("robot base", (9, 4), style)),
+        )?;
+    }
+    Ok(())
+}
+
 /// The picture's title: the scene's name and description.
 fn title_text(scene: &Scene) -> String {
     if scene.description.is_empty() {
@@ -495,7 +592,7 @@ fn title_text(scene: &Scene) -> String {
 }
 
 /// `text` cut to at most `max` characters, with an ellipsis when cut.
-fn shorten(text: &str, max: usize) -> String {
+pub(crate) fn shorten(text: &str, max: usize) -> String {
     if text.chars().count() <= max {
         text.to_string()
     } else {
@@ -506,17 +603,17 @@ fn shorten(text: &str, max: usize) -> String {
 }
 
 /// A tick label in meters; never "-0.00".
-fn meters(v: Real) -> String {
+pub(crate) fn meters(v: Real) -> String {
     let v = if v.abs() < 0.005 { 0.0 } else { v };
     format!("{v:.2}")
 }
 
-fn object_color(index: usize) -> RGBColor {
+pub(crate) fn object_color(index: usize) -> RGBColor {
     OBJECT_COLORS[index % OBJECT_COLORS.len()]
 }
 
 /// The color of an object's path and origins.
-fn darker(color: RGBColor) -> RGBColor {
+pub(crate) fn darker(color: RGBColor) -> RGBColor {
     let f = |c: u8| (f64::from(c) * 0.65) as u8;
     RGBColor(f(color.0), f(color.1), f(color.2))
 }
@@ -524,13 +621,13 @@ fn darker(color: RGBColor) -> RGBColor {
 /// Widths of the three view panels and the common scale, pixels per meter: the largest scale at
 /// which every view shows the world box in the picture's fixed size.
 #[derive(Debug)]
-struct Layout {
-    widths: [u32; 3],
-    scale: Real,
+pub(crate) struct Layout {
+    pub(crate) widths: [u32; 3],
+    pub(crate) scale: Real,
 }
 
 impl Layout {
-    fn new(lo: &Point3<Real>, hi: &Point3<Real>) -> Layout {
+    pub(crate) fn new(lo: &Point3<Real>, hi: &Point3<Real>) -> Layout {
         let total_w = WIDTH - LEGEND_W;
         let extra_w = MARGIN + MARGIN_RIGHT + Y_LABEL_AREA;
         let plot_h = HEIGHT - TITLE_H - PANEL_TITLE_H - 2 * MARGIN - X_LABEL_AREA;
@@ -552,16 +649,17 @@ impl Layout {
 
 /// What a legend row shows left of its text.
 #[derive(Debug, Clone, Copy)]
-enum Swatch {
+pub(crate) enum Swatch {
     None,
     Fill(RGBColor),
     Line(RGBColor),
     Dashed(RGBColor),
     Base,
     Dot(RGBColor),
+    Cross(RGBColor),
 }
 
-fn draw_swatch<DB: DrawingBackend>(
+pub(crate) fn draw_swatch<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     swatch: Swatch,
     (x, y): (i32, i32),
@@ -590,14 +688,17 @@ where
         Swatch::Dot(color) => {
             area.draw(&Circle::new(((x0 + x1) / 2, y), 3, color.filled()))?;
         }
+        Swatch::Cross(color) => {
+            area.draw(&Cross::new(((x0 + x1) / 2, y), 6, color.stroke_width(3)))?;
+        }
     }
     Ok(())
 }
 
 /// Fills a convex polygon clipped to `rect` and draws its outline; a degenerate polygon (a
 /// segment, seen edge-on) is drawn as its outline only.
-fn fill_clipped<DB: DrawingBackend, F: Into<ShapeStyle>, S: Into<ShapeStyle>>(
-    area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+pub(crate) fn fill_clipped<DB: DrawingBackend, F: Into<ShapeStyle>, S: Into<ShapeStyle>>(
+    area: &ViewArea<DB>,
     polygon: &[P2],
     rect: &Rect,
     fill: F,
@@ -623,7 +724,7 @@ where
 
 /// How [`outline_clipped`] joins its points.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Outline {
+pub(crate) enum Outline {
     /// A polyline from the first point to the last.
     Open,
     /// A polygon: the last point joined to the first.
@@ -633,8 +734,8 @@ enum Outline {
 }
 
 /// Draws the segments between consecutive `points`, clipped to `rect`.
-fn outline_clipped<DB: DrawingBackend, S: Into<ShapeStyle>>(
-    area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+pub(crate) fn outline_clipped<DB: DrawingBackend, S: Into<ShapeStyle>>(
+    area: &ViewArea<DB>,
     points: &[P2],
     rect: &Rect,
     style: S,
@@ -664,7 +765,7 @@ fn cross(o: P2, a: P2, b: P2) -> Real {
 
 /// The convex hull of 2-D points, counter-clockwise, without repeated or collinear points; fewer
 /// than three points when they are all on one line (monotone chain).
-fn hull(mut points: Vec<P2>) -> Vec<P2> {
+pub(crate) fn hull(mut points: Vec<P2>) -> Vec<P2> {
     const EPS: Real = 1e-9;
     points.retain(|p| p.0.is_finite() && p.1.is_finite());
     points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
@@ -763,9 +864,7 @@ fn clip_segment(a: P2, b: P2, rect: &Rect) -> Option<(P2, P2)> {
 }
 
 /// World vertices of every convex piece of the obstacles, then of each object at each pose.
-fn collect_pieces(scene: &Scene, objects: &[(&Object, Vec<Pose>)]) -> Vec<Piece> {
-    // (owner, world_from_shape, shape). The shapes are parry `SharedShape`s, a type this crate
-    // does not name (it does not depend on parry itself), so the list's type is inferred.
+pub(crate) fn collect_pieces(scene: &Scene, objects: &[(&Object, Vec<Pose>)]) -> Vec<Piece> {
     let mut todo = Vec::new();
     for obstacle in scene.obstacles() {
         todo.push((Owner::Obstacle, obstacle.world_from_shape, &obstacle.shape));
@@ -778,6 +877,20 @@ fn collect_pieces(scene: &Scene, objects: &[(&Object, Vec<Pose>)]) -> Vec<Piece>
             }
         }
     }
+    let mut pieces = shape_pieces(todo);
+    // Compound parts went to the end of the list: back to obstacles first, then the objects and
+    // their poses in order.
+    pieces.sort_by_key(|p| match p.owner {
+        Owner::Obstacle => (0, 0, 0),
+        Owner::Object { index, pose } => (1, index, pose),
+        Owner::Link { arm } => (2, arm, 0),
+    });
+    pieces
+}
+
+/// World vertices of every convex piece of the shapes (`owner`, `world_from_shape`, shape),
+/// compounds expanded into their parts (which come after the other shapes).
+pub(crate) fn shape_pieces(mut todo: Vec<(Owner, Isometry3<Real>, &SharedShape)>) -> Vec<Piece> {
     let mut pieces = Vec::with_capacity(todo.len());
     let mut next = 0;
     while next < todo.len() {
@@ -809,12 +922,6 @@ fn collect_pieces(scene: &Scene, objects: &[(&Object, Vec<Pose>)]) -> Vec<Piece>
         let vertices = local.iter().map(|v| world_from_shape * v).collect();
         pieces.push(Piece { owner, vertices });
     }
-    // Compound parts went to the end of the list: back to obstacles first, then the objects and
-    // their poses in order.
-    pieces.sort_by_key(|p| match p.owner {
-        Owner::Obstacle => (0, 0, 0),
-        Owner::Object { index, pose } => (1, index, pose),
-    });
     pieces
 }
 

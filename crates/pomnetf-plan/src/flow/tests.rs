@@ -113,3 +113,20 @@ fn a_flat_field_stalls_and_a_nan_field_is_reported() {
     assert_eq!(path.stop, FlowStop::NonFinite);
     assert_eq!(path.poses, vec![a, b]);
 }
+
+#[test]
+fn a_bounded_flow_stays_in_its_box() {
+    use pomnetf_geometry::math::Point3;
+    use pomnetf_geometry::parry::bounding_volume::Aabb;
+    // The detour via pose lies above the box's top: the bounded flow runs along the lid.
+    let field = ViaField { via: Pose::new(0.3, 0.0, 0.8, 0.0, 0.0, 0.0) };
+    let a = Pose::new(0.0, 0.0, 0.2, 0.0, 0.0, 0.0);
+    let b = Pose::new(0.6, 0.0, 0.2, 0.0, 0.0, 0.0);
+    let bounds = Aabb::new(Point3::new(-0.1, -0.1, 0.0), Point3::new(0.7, 0.1, 0.5));
+    let free = object_path(&field, &a, &b, &FlowConfig::default());
+    assert!(free.poses.iter().any(|p| p.z > 0.5), "the unbounded flow leaves the box");
+    let path = object_path_within(&field, &a, &b, &FlowConfig::default(), &bounds);
+    assert!(path.met(), "{:?}", path.stop);
+    assert!(path.poses.iter().all(|p| p.z <= 0.5 && p.z >= 0.0));
+    assert!(path.poses.iter().any(|p| (p.z - 0.5).abs() < 1e-12), "it runs along the lid");
+}

@@ -65,3 +65,179 @@ fn endpoints_empty_paths_nan_and_the_workspace_are_checked() {
     let err = check(&[ABOVE_LEFT, outside, ABOVE_RIGHT]);
     assert!(matches!(err, Err(ObjectPathFailure::OutsideWorkspace { segment: 0, .. })), "{err:?}");
 }
+
+mod plans {
+    use pomnetf_geometry::ConstantSpeedField;
+    use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
+    use pomnetf_kinematics::{Grasp, Robot};
+
+    use super::*;
+    use crate::field_planner::{FieldPlanner, FieldPlannerConfig};
+    use crate::plan::Planner;
+
+    struct Fixture {
+        scene: Scene,
+        object: Object,
+        robot: Robot,
+        grasps: Vec<Grasp>,
+    }
+
+    fn fixture() -> Fixture {
+        let object = Object::builtin("004_sugar_box").unwrap();
+        let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
+        Fixture {
+            scene: Scene::builtin("tabletop").unwrap(),
+            object,
+            robot: Robot::panda(),
+            grasps,
+        }
+    }
+
+    const START: Pose = Pose { x: 0.35, y: 0.18, z: 0.1, roll: 0.0, pitch: 0.0, yaw: 0.0 };
+    const GOAL: Pose = Pose { x: 0.65, y: 0.18, z: 0.1, roll: 0.0, pitch: 0.0, yaw: 1.0 };
+
+    /// A valid unsmoothed one-segment plan of START to GOAL, and its problem.
+    fn valid_plan(f: &Fixture) -> (Problem<'_>, Plan) {
+        let problem = Problem::new(&f.scene, &f.object, &f.robot, &f.grasps, START, GOAL).unwrap();
+        let field = ConstantSpeedField { metric: PoseMetric::default(), speed: 1.0 };
+        let cfg = FieldPlannerConfig { smoothing: false, ..FieldPlannerConfig::default() };
+        let planner = FieldPlanner::new("constant", field, cfg).unwrap();
+        let plan = planner.plan(&problem).unwrap().plan().expect("solved").clone();
+        (problem, plan)
+    }
+
+    #[track_caller]
+    fn check(problem: &Problem<'_>, plan: &Plan) -> Result<PlanValidationStats, PlanFailure> {
+        check_plan(problem, plan, &PlanValidationConfig::default())
+    }
+
+    #[test]
+    fn a_valid_plan_passes_and_is_measured() {
+        let f = fixture();
+        let (problem, plan) = valid_plan(&f);
+        let stats = check(&problem, &plan).unwrap();
+        assert_eq!(stats.arm_waypoints, plan.segments[0].joint_path.len());
+        assert!(stats.max_hand_translation <= 0.001 + 1e-9, "IK's tolerance");
+        assert!((stats.object.translation_length - 0.3).abs() < 1e-9);
+    }
+
+    #[test]
+    fn an_arm_path_with_a_joint_jump_is_rejected() {
+        let f = fixture();
+        let (problem, mut plan) = valid_plan(&f);
+        let k = plan.segments[0].joint_path.len() / 2;
+        plan.segments[0].joint_path[k][3] += 0.8;
+        match check(&problem, &plan) {
+            Err(PlanFailure::Arm {
+                segment: 0,
+                waypoint,
+                failure: ArmFailure::Jump { joint, .. },
+            }) => {
+                assert_eq!((waypoint, joint.as_str()), (k, "panda_joint4"));
+            }
+            other => panic!("expected a jump, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_path_whose_end_misses_the_goal_is_rejected() {
+        let f = fixture();
+        let (problem, mut plan) = valid_plan(&f);
+        let missed = Pose { x: GOAL.x - 0.01, ..GOAL };
+        *plan.segments[0].object_path.last_mut().unwrap() = missed;
+        *plan.object_path.last_mut().unwrap() = missed;
+        match check(&problem, &plan) {
+            Err(PlanFailure::ObjectPath {
+                failure: ObjectPathFailure::Endpoint { goal: true, translation, .. },
+            }) => assert!((translation - 0.01).abs() < 1e-9),
+            other => panic!("expected a missed goal, got {other:?}"),
+        }
+        // Dropping the last waypoint altogether misses it too.
+        let (_, mut plan) = valid_plan(&f);
+        plan.segments[0].object_path.pop();
+        plan.segments[0].joint_path.pop();
+        plan.object_path.pop();
+        assert!(matches!(
+            check(&problem, &plan),
+            Err(PlanFailure::ObjectPath {
+                failure: ObjectPathFailure::Endpoint { goal: true, .. }
+            })
+        ));
+    }
+
+    #[test]
+    fn a_hand_that_leaves_the_object_path_is_rejected() {
+        let f = fixture();
+        let (problem, mut plan) = valid_plan(&f);
+        let k = plan.segments[0].object_path.len() / 2;
+        plan.segments[0].object_path[k].y += 0.008;
+        plan.object_path[k].y += 0.008;
+        match check(&problem, &plan) {
+            Err(PlanFailure::HandOffPath { segment: 0, waypoint, translation, .. }) => {
+                assert_eq!(waypoint, k);
+                assert!(translation > 0.005 && translation < 0.011, "{translation}");
+            }
+            other => panic!("expected the hand off the path, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn broken_structure_is_rejected() {
+        let f = fixture();
+        let (problem, plan) = valid_plan(&f);
+        let mut p = plan.clone();
+        p.segments.clear();
+        assert_eq!(check(&problem, &p), Err(PlanFailure::NoSegments));
+        let mut p = plan.clone();
+        p.segments[0].joint_path.pop();
+        assert!(matches!(check(&problem, &p), Err(PlanFailure::SegmentLength { segment: 0, .. })));
+        let mut p = plan.clone();
+        p.segments[0].grasp.index += 1;
+        assert!(matches!(check(&problem, &p), Err(PlanFailure::GraspMismatch { segment: 0, .. })));
+        let mut p = plan.clone();
+        p.object_path.remove(3);
+        assert_eq!(check(&problem, &p), Err(PlanFailure::ObjectPathMismatch));
+        // Two segments need a regrasp between them.
+        let mut p = plan.clone();
+        let mut second = p.segments[0].clone();
+        let k = second.object_path.len() / 2;
+        second.object_path.drain(..k);
+        second.joint_path.drain(..k);
+        p.segments[0].object_path.truncate(k + 1);
+        p.segments[0].joint_path.truncate(k + 1);
+        p.segments.push(second);
+        assert_eq!(check(&problem, &p), Err(PlanFailure::RegraspCount { expected: 1, got: 0 }));
+        let q = p.segments[0].joint_path[k].clone();
+        let pose = p.segments[0].object_path[k];
+        p.regrasps.push(crate::plan::Regrasp {
+            pose,
+            before: 0,
+            after: 1,
+            transit: vec![q.clone(), q],
+        });
+        check(&problem, &p).unwrap();
+        p.regrasps[0].pose.z += 0.01;
+        assert_eq!(check(&problem, &p), Err(PlanFailure::RegraspMismatch { regrasp: 0 }));
+    }
+
+    #[test]
+    fn a_transit_through_the_resting_object_is_rejected() {
+        // The arm's links other than the hand must clear the object left at the regrasp pose:
+        // the object placed on the forearm of a free configuration is a collision.
+        let f = fixture();
+        let q = f.robot.home();
+        let frames = pomnetf_kinematics::fk::fk(&f.robot, &q);
+        let link = f.robot.frame_index("panda_link4").unwrap();
+        let on_link = Pose::from_isometry(&(f.scene.world_from_base * frames[link]));
+        let path = vec![q.clone(), q.clone()];
+        let cfg = PathCheckConfig::default();
+        assert!(
+            check_transit(&f.robot, &f.scene, &f.object, &Pose { z: 2.0, ..on_link }, &path, &cfg)
+                .is_ok()
+        );
+        match check_transit(&f.robot, &f.scene, &f.object, &on_link, &path, &cfg) {
+            Err((0, ArmFailure::Collision { contact: ContactRecord::ObjectLink { .. }, .. })) => {}
+            other => panic!("expected the object against a link, got {other:?}"),
+        }
+    }
+}

@@ -1,1 +1,3 @@
 //! Integration tests of pomnetf-plan.
+
+mod plans;

@@ -7,6 +7,8 @@ use serde_json::Value;
 
 mod grasps;
 mod kinematics;
+mod plan;
+mod plan_render;
 
 fn pomnetf(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_pomnetf")).args(args).output().expect("the binary runs")

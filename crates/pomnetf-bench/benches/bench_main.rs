@@ -1,0 +1,64 @@
+//! Criterion benches of planning with a trained field (STYLE.md §7).
+//!
+//! The field is trained once (about a minute) into `target/pomnetf/bench/tabletop-field` and
+//! reused; set `POMNETF_BENCH_FIELD=<checkpoint folder>` to bench another one.
+
+use std::hint::black_box;
+use std::path::PathBuf;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use pomnetf_bench::cases::random_queries;
+use pomnetf_bench::fixture::trained_field;
+use pomnetf_field::eval::FieldEvaluator;
+use pomnetf_field::train::TrainConfig;
+use pomnetf_geometry::dataset::DatasetConfig;
+use pomnetf_geometry::sample::PairSamplerConfig;
+use pomnetf_geometry::{AlwaysReachable, Object, Scene};
+use pomnetf_plan::{FlowConfig, object_path_within};
+
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
+/// The bench field's checkpoint folder.
+fn field_dir(scene: &Scene, objects: &[Object]) -> PathBuf {
+    if let Some(dir) = std::env::var_os("POMNETF_BENCH_FIELD") {
+        return PathBuf::from(dir);
+    }
+    let dir =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/pomnetf/bench/tabletop-field");
+    let data =
+        DatasetConfig { tuples_per_object: 10_000, seed: 0, sampler: PairSamplerConfig::default() };
+    let train = TrainConfig { steps: 1500, max_seconds: 120.0, ..TrainConfig::default() };
+    trained_field(scene, objects, &data, &train, &dir, true).expect("the bench field trains");
+    dir
+}
+
+/// One object path by the flow of Eq. 13 on a trained tabletop field, over 32 seeded queries.
+fn object_path(c: &mut Criterion) {
+    pomnetf_field::alloc::retain_freed_memory();
+    let scene = Scene::builtin("tabletop").unwrap();
+    let objects =
+        vec![Object::builtin("004_sugar_box").unwrap(), Object::builtin("025_mug").unwrap()];
+    let dir = field_dir(&scene, &objects);
+    let evaluator = FieldEvaluator::load(&dir).unwrap();
+    let fields: Vec<_> = objects.iter().map(|o| evaluator.bind(o.cloud()).unwrap()).collect();
+    let queries = random_queries(&scene, &objects, &AlwaysReachable, 32, 7, 0.2);
+    let cfg = FlowConfig::default();
+    let mut i = 0;
+    c.bench_function("object_path", |b| {
+        b.iter(|| {
+            let q = &queries[i % queries.len()];
+            i += 1;
+            black_box(object_path_within(
+                &fields[q.object],
+                &q.start,
+                &q.goal,
+                &cfg,
+                &scene.workspace,
+            ))
+        })
+    });
+}
+
+criterion_group!(benches, object_path);
+criterion_main!(benches);

@@ -1,0 +1,89 @@
+//! Cached artefacts: datasets and trained fields, rebuilt only when their inputs change.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use pomnetf_field::checkpoint;
+use pomnetf_field::train::{TrainConfig, TrainReport, train};
+use pomnetf_geometry::dataset::{self, Dataset, DatasetConfig};
+use pomnetf_geometry::{AlwaysReachable, Object, Scene};
+
+/// The dataset at `path` when it was made from these inputs, else a new one written there.
+/// Returns it and whether it was reused.
+pub fn dataset_for(
+    scene: &Scene,
+    objects: &[Object],
+    cfg: &DatasetConfig,
+    path: &Path,
+    progress: bool,
+) -> anyhow::Result<(Dataset, bool)> {
+    if let Some(data) = path.exists().then(|| dataset::read(path).ok()).flatten() {
+        let h = &data.header;
+        let same_objects = h.objects.len() == objects.len()
+            && h.objects
+                .iter()
+                .zip(objects)
+                .all(|(e, o)| e.name == o.name && e.digest == o.digest());
+        if h.scene_digest == scene.digest() && same_objects && h.config == *cfg {
+            return Ok((data, true));
+        }
+    }
+    let data = dataset::generate(scene, objects, &AlwaysReachable, cfg, progress);
+    dataset::write(path, &data)?;
+    Ok((data, false))
+}
+
+/// A trained field in `dir`.
+#[derive(Debug, Clone)]
+pub struct TrainedField {
+    /// The checkpoint folder.
+    pub dir: PathBuf,
+    /// The training report, when it was trained now (`None`: reused).
+    pub report: Option<TrainReport>,
+}
+
+/// The field trained on `scene` and `objects` with these settings in `dir`: the checkpoint
+/// there when it was trained from the same scene, objects and settings (and finished), else
+/// trained now (its dataset cached beside it as `data.safetensors`).
+pub fn trained_field(
+    scene: &Scene,
+    objects: &[Object],
+    data_cfg: &DatasetConfig,
+    train_cfg: &TrainConfig,
+    dir: &Path,
+    progress: bool,
+) -> anyhow::Result<TrainedField> {
+    if let Ok(meta) = checkpoint::read_meta(dir) {
+        let names: Vec<&str> = objects.iter().map(|o| o.name.as_str()).collect();
+        let same = meta.scene_digest == scene.digest()
+            && meta.objects.iter().map(String::as_str).eq(names.iter().copied())
+            && meta.train == *train_cfg;
+        let finished = meta.step >= train_cfg.steps || meta.train_seconds >= train_cfg.max_seconds;
+        let data_same =
+            dataset_for_matches(scene, objects, data_cfg, &dir.join("data.safetensors"));
+        if same && finished && data_same {
+            return Ok(TrainedField { dir: dir.to_path_buf(), report: None });
+        }
+    }
+    std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
+    let (data, _) = dataset_for(scene, objects, data_cfg, &dir.join("data.safetensors"), progress)?;
+    let report = train(scene, &data, train_cfg, dir, false, progress)?;
+    Ok(TrainedField { dir: dir.to_path_buf(), report: Some(report) })
+}
+
+/// Whether the dataset at `path` was made from these inputs (its header only).
+fn dataset_for_matches(
+    scene: &Scene,
+    objects: &[Object],
+    cfg: &DatasetConfig,
+    path: &Path,
+) -> bool {
+    let Ok(data) = dataset::read(path) else {
+        return false;
+    };
+    let h = &data.header;
+    h.scene_digest == scene.digest()
+        && h.config == *cfg
+        && h.objects.len() == objects.len()
+        && h.objects.iter().zip(objects).all(|(e, o)| e.name == o.name && e.digest == o.digest())
+}

@@ -1,0 +1,188 @@
+//! The field planner: the object path by the flow of Eq. 13 on a [`TimeField`], then OManip
+//! (Alg. 1) for the arm, then (when on) smoothing of each segment, then [`check_plan`].
+//!
+//! - [`FieldPlanner`]: implements [`Planner`] for any `F: TimeField`; the name says which field
+//!   it is (`pom-netf`, `ntfields`, `p-ntfields` for the trained variants).
+//!
+//! Decouple's halves are re-planned with the same flow; a plan is reported solved only when
+//! [`check_plan`] passes (when the smoothed plan fails it, the IK waypoints are validated
+//! instead). Each stage is timed with `std::time::Instant` into [`Timings`](crate::Timings):
+//! the flows (top level and halves) in `flow_s`, the rest of OManip in `omanip_s`.
+
+use std::time::{Duration, Instant};
+
+use pomnetf_geometry::{Pose, TimeField};
+use serde::Deserialize;
+
+use crate::error::{Error, Result};
+use crate::flow::{FlowConfig, object_path_within};
+use crate::omanip::{OManipConfig, OManipOutcome, omanip, smooth};
+use crate::plan::{
+    Failure, FailureReason, FlowStats, Plan, PlanOutcome, PlanStats, Planner, Problem,
+};
+use crate::rmp::RmpConfig;
+use crate::validate::{PlanValidationConfig, check_plan};
+
+/// A planner following a time field's gradient flow, then OManip.
+#[derive(Debug, Clone)]
+pub struct FieldPlanner<F> {
+    name: String,
+    field: F,
+    cfg: FieldPlannerConfig,
+}
+
+/// Settings of [`FieldPlanner`]; every default is documented.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FieldPlannerConfig {
+    /// The flow of Eq. 13. Default: `FlowConfig::default()`.
+    pub flow: FlowConfig,
+    /// OManip. Default: `OManipConfig::default()` (decouple depth 2).
+    pub omanip: OManipConfig,
+    /// The validation a plan must pass. Default: `PlanValidationConfig::default()`.
+    pub validation: PlanValidationConfig,
+    /// RMP smoothing of each segment after OManip ([`smooth`]). Default: true.
+    pub smoothing: bool,
+    /// The smoother. Default: `RmpConfig::default()`.
+    pub rmp: RmpConfig,
+}
+
+impl Default for FieldPlannerConfig {
+    fn default() -> FieldPlannerConfig {
+        FieldPlannerConfig {
+            flow: FlowConfig::default(),
+            omanip: OManipConfig::default(),
+            validation: PlanValidationConfig::default(),
+            smoothing: true,
+            rmp: RmpConfig::default(),
+        }
+    }
+}
+
+impl<F: TimeField> FieldPlanner<F> {
+    /// A planner named `name` on `field`; refuses settings it cannot work with.
+    pub fn new(name: &str, field: F, cfg: FieldPlannerConfig) -> Result<FieldPlanner<F>> {
+        let flow = &cfg.flow;
+        for (what, value) in [
+            ("flow.step", flow.step),
+            ("flow.max_step", flow.max_step),
+            ("flow.stop_distance", flow.stop_distance),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(Error::InvalidValue {
+                    what: what.into(),
+                    value,
+                    reason: "must be positive",
+                });
+            }
+        }
+        cfg.omanip.check()?;
+        Ok(FieldPlanner { name: name.to_string(), field, cfg })
+    }
+
+    /// The field.
+    pub fn field(&self) -> &F {
+        &self.field
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &FieldPlannerConfig {
+        &self.cfg
+    }
+}
+
+impl<F: TimeField> Planner for FieldPlanner<F> {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn plan(&self, problem: &Problem<'_>) -> Result<PlanOutcome> {
+        let started = Instant::now();
+        let deadline = started + Duration::from_secs_f64(problem.limits().time_s);
+        let mut stats = PlanStats::default();
+        let fail = |reason: FailureReason, mut stats: PlanStats| {
+            stats.timings.total_s = started.elapsed().as_secs_f64();
+            Ok(PlanOutcome::Failed(Failure { planner: self.name.clone(), reason, stats }))
+        };
+        if problem.grasps().is_empty() {
+            return fail(FailureReason::NoGrasps, stats);
+        }
+        if let Some(reason) = problem.unreachable_end() {
+            return fail(reason, stats);
+        }
+        let flow_started = Instant::now();
+        let workspace = &problem.scene().workspace;
+        let path = object_path_within(
+            &self.field,
+            problem.start(),
+            problem.goal(),
+            &self.cfg.flow,
+            workspace,
+        );
+        let top_flow = flow_started.elapsed();
+        stats.flow = Some(FlowStats {
+            stop: path.stop,
+            steps: path.steps,
+            poses: path.poses.len(),
+            gap: path.gap,
+        });
+        if !path.met() {
+            stats.timings.flow_s = top_flow.as_secs_f64();
+            return fail(FailureReason::ObjectPath { stop: path.stop, gap: path.gap }, stats);
+        }
+        // The halves' flows are timed inside OManip's time and moved to flow_s.
+        let omanip_started = Instant::now();
+        let mut half_flows = Duration::ZERO;
+        let mut replan = |a: &Pose, b: &Pose| {
+            let t = Instant::now();
+            let half = object_path_within(&self.field, a, b, &self.cfg.flow, workspace);
+            half_flows += t.elapsed();
+            half.met().then_some(half.poses)
+        };
+        let outcome = omanip(problem, &path.poses, &mut replan, &self.cfg.omanip, deadline)?;
+        let omanip_time = omanip_started.elapsed();
+        stats.timings.flow_s = (top_flow + half_flows).as_secs_f64();
+        stats.timings.omanip_s = omanip_time.saturating_sub(half_flows).as_secs_f64();
+        let solution = match outcome {
+            OManipOutcome::Solved(s) => s,
+            OManipOutcome::Failed(f) => {
+                stats.omanip = f.stats;
+                return fail(f.reason, stats);
+            }
+        };
+        stats.omanip = solution.stats;
+        let unsmoothed = solution.segments;
+        let mut segments = unsmoothed.clone();
+        if self.cfg.smoothing {
+            let smoothing_started = Instant::now();
+            stats.smoothing = smooth(problem, &mut segments, &self.cfg.rmp, &self.cfg.validation);
+            stats.timings.smoothing_s = smoothing_started.elapsed().as_secs_f64();
+        }
+        let validation_started = Instant::now();
+        let mut plan = Plan::new(&self.name, problem, segments, solution.regrasps.clone());
+        let mut validated = check_plan(problem, &plan, &self.cfg.validation);
+        if validated.is_err() && stats.smoothing.smoothed > 0 {
+            // The smoothed plan fails as a whole: the IK waypoints, counted as fallbacks.
+            stats.smoothing.fallbacks += stats.smoothing.smoothed;
+            stats.smoothing.smoothed = 0;
+            plan = Plan::new(&self.name, problem, unsmoothed, solution.regrasps);
+            validated = check_plan(problem, &plan, &self.cfg.validation);
+        }
+        stats.timings.validation_s = validation_started.elapsed().as_secs_f64();
+        stats.object_translation = plan.stats.object_translation;
+        stats.object_rotation = plan.stats.object_rotation;
+        stats.regrasps = plan.stats.regrasps;
+        match validated {
+            Ok(v) => {
+                stats.validation = Some(v);
+                stats.timings.total_s = started.elapsed().as_secs_f64();
+                plan.stats = stats;
+                Ok(PlanOutcome::Solved(plan))
+            }
+            Err(failure) => fail(FailureReason::Validation { failure }, stats),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

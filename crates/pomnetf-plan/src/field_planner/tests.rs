@@ -1,0 +1,234 @@
+use std::f64::consts::PI;
+
+use pomnetf_geometry::{ConstantSpeedField, Object, PoseMetric, Real, Scene, TimeSample};
+use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
+use pomnetf_kinematics::{Grasp, Robot};
+
+use super::*;
+use crate::omanip::OManipConfig;
+use crate::plan::Limits;
+use crate::validate::{PlanValidationConfig, ValidationConfig};
+
+struct Fixture {
+    scene: Scene,
+    object: Object,
+    robot: Robot,
+    grasps: Vec<Grasp>,
+}
+
+fn fixture() -> Fixture {
+    let object = Object::builtin("004_sugar_box").unwrap();
+    let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
+    Fixture { scene: Scene::builtin("tabletop").unwrap(), object, robot: Robot::panda(), grasps }
+}
+
+fn constant() -> ConstantSpeedField {
+    ConstantSpeedField { metric: PoseMetric::default(), speed: 1.0 }
+}
+
+/// A denser validation than the planner's: 1 mm, half-degree object steps, arm collisions
+/// every 0.01 rad.
+fn dense() -> PlanValidationConfig {
+    let mut cfg = PlanValidationConfig {
+        object: ValidationConfig {
+            max_translation_step: 0.001,
+            max_rotation_step: 0.5f64.to_radians(),
+            ..ValidationConfig::default()
+        },
+        ..PlanValidationConfig::default()
+    };
+    cfg.arm.resolution = 0.01;
+    cfg
+}
+
+/// Plans `start` to `goal` for the sugar box on tabletop with `field`.
+fn plan<F: TimeField>(
+    f: &Fixture,
+    field: F,
+    cfg: FieldPlannerConfig,
+    start: Pose,
+    goal: Pose,
+) -> PlanOutcome {
+    let problem = Problem::new(&f.scene, &f.object, &f.robot, &f.grasps, start, goal).unwrap();
+    let planner = FieldPlanner::new("test", field, cfg).unwrap();
+    let outcome = planner.plan(&problem).unwrap();
+    if let PlanOutcome::Solved(p) = &outcome {
+        check_plan(&problem, p, &dense()).expect("a solved plan passes a denser validation");
+    }
+    outcome
+}
+
+#[test]
+fn constant_speed_goes_straight_with_one_grasp() {
+    let f = fixture();
+    let start = Pose::new(0.35, 0.18, 0.1, 0.0, 0.0, 0.0);
+    let goal = Pose::new(0.65, 0.18, 0.1, 0.0, 0.0, 1.0);
+    let outcome = plan(&f, constant(), FieldPlannerConfig::default(), start, goal);
+    let p = outcome.plan().expect("solved");
+    assert_eq!((p.segments.len(), p.regrasps.len()), (1, 0));
+    assert_eq!(p.object_path.first(), Some(&start));
+    assert_eq!(p.object_path.last(), Some(&goal));
+    for pose in &p.object_path {
+        let s = (pose.x - start.x) / (goal.x - start.x);
+        let on_line = start.interpolate(&goal, s);
+        assert!(PoseMetric::default().distance(pose, &on_line) < 1e-9, "{pose:?} is off the line");
+    }
+    assert!((p.stats.object_translation - 0.3).abs() < 1e-9);
+    let t = p.stats.timings;
+    assert!(t.flow_s > 0.0 && t.omanip_s > 0.0 && t.total_s >= t.flow_s + t.omanip_s);
+    assert!(p.stats.validation.is_some());
+}
+
+/// T(a, b) = |a - v| + |v - b| in the metric: the flow passes the via pose v.
+struct ViaField {
+    via: Pose,
+}
+
+impl TimeField for ViaField {
+    fn metric(&self) -> PoseMetric {
+        PoseMetric::default()
+    }
+
+    fn eval_batch(&self, starts: &[Pose], goals: &[Pose], out: &mut [TimeSample]) {
+        for ((s, g), o) in starts.iter().zip(goals).zip(out.iter_mut()) {
+            let (to_s, to_g) = (constant().eval(&self.via, s), constant().eval(&self.via, g));
+            *o = TimeSample {
+                time: to_s.time + to_g.time,
+                grad_start: to_s.grad_goal,
+                grad_goal: to_g.grad_goal,
+            };
+        }
+    }
+}
+
+#[test]
+fn a_detour_field_is_followed() {
+    let f = fixture();
+    // In front of the center block, lifted through the via pose 20 cm higher.
+    let start = Pose::new(0.3, 0.18, 0.2, 0.0, 0.0, 0.0);
+    let goal = Pose::new(0.3, -0.18, 0.2, 0.0, 0.0, 0.0);
+    let via = Pose::new(0.3, 0.0, 0.4, 0.0, 0.0, 0.0);
+    let outcome = plan(&f, ViaField { via }, FieldPlannerConfig::default(), start, goal);
+    let p = outcome.plan().unwrap_or_else(|| panic!("not solved: {outcome:#?}"));
+    let closest =
+        p.object_path.iter().map(|q| q.translation_distance(&via)).fold(Real::INFINITY, Real::min);
+    assert!(closest < 0.02, "the path passes {closest} m from the via pose");
+    assert!(p.stats.object_translation > 2.0 * 0.25, "two legs of 0.27 m, not 0.36 m straight");
+}
+
+#[test]
+fn a_box_turned_over_is_solved_through_decouple_with_a_regrasp() {
+    let f = fixture();
+    let start = Pose::new(0.35, 0.18, 0.1, 0.0, 0.0, 0.0);
+    let goal = Pose::new(0.35, 0.18, 0.1, PI, 0.0, 0.0);
+    // No single grasp turns it over.
+    let no_decouple = FieldPlannerConfig {
+        omanip: OManipConfig { max_depth: 0, ..OManipConfig::default() },
+        ..FieldPlannerConfig::default()
+    };
+    match plan(&f, constant(), no_decouple, start, goal) {
+        PlanOutcome::Failed(failure) => {
+            assert_eq!(failure.reason, FailureReason::NoArmMotion { max_depth: 0 })
+        }
+        PlanOutcome::Solved(_) => panic!("one grasp should not turn the box over"),
+    }
+    let outcome = plan(&f, constant(), FieldPlannerConfig::default(), start, goal);
+    let p = outcome.plan().expect("solved with decouple");
+    assert!(p.stats.omanip.decouples >= 1);
+    assert!(!p.regrasps.is_empty() && p.stats.regrasps == p.regrasps.len());
+    for r in &p.regrasps {
+        assert_ne!(p.segments[r.before].grasp.index, p.segments[r.after].grasp.index);
+        // The object turns in place: the regrasp pose is the start's position.
+        assert!(r.pose.translation_distance(&start) < 1e-9);
+    }
+}
+
+#[test]
+fn failures_are_outcomes_with_reasons() {
+    let f = fixture();
+    let start = Pose::new(0.35, 0.18, 0.1, 0.0, 0.0, 0.0);
+    let goal = Pose::new(0.65, 0.18, 0.1, 0.0, 0.0, 1.0);
+    let planner = FieldPlanner::new("test", constant(), FieldPlannerConfig::default()).unwrap();
+    let reason = |problem: &Problem<'_>| match planner.plan(problem).unwrap() {
+        PlanOutcome::Failed(failure) => failure.reason,
+        PlanOutcome::Solved(_) => panic!("should fail"),
+    };
+    struct Nowhere;
+    impl pomnetf_geometry::Reachability for Nowhere {
+        fn reachability_batch(&self, _: &[Pose], out: &mut [Real]) {
+            out.fill(0.0);
+        }
+    }
+    let problem = Problem::new(&f.scene, &f.object, &f.robot, &f.grasps, start, goal).unwrap();
+    assert!(matches!(
+        reason(&problem.with_reachability(&Nowhere)),
+        FailureReason::Unreachable { end: crate::End::Start, .. }
+    ));
+    let no_grasps = Problem::new(&f.scene, &f.object, &f.robot, &[], start, goal).unwrap();
+    assert_eq!(reason(&no_grasps), FailureReason::NoGrasps);
+    let problem = Problem::new(&f.scene, &f.object, &f.robot, &f.grasps, start, goal).unwrap();
+    let hurried = problem.with_limits(Limits { time_s: 1e-9 }).unwrap();
+    assert!(matches!(reason(&hurried), FailureReason::TimeLimit { .. }));
+    let stalling = FieldPlanner::new(
+        "test",
+        constant(),
+        FieldPlannerConfig {
+            flow: FlowConfig { max_steps: 3, ..FlowConfig::default() },
+            ..FieldPlannerConfig::default()
+        },
+    )
+    .unwrap();
+    match stalling.plan(&problem).unwrap() {
+        PlanOutcome::Failed(failure) => {
+            assert!(matches!(failure.reason, FailureReason::ObjectPath { .. }));
+            assert_eq!(failure.stats.flow.map(|s| s.steps), Some(3));
+        }
+        PlanOutcome::Solved(_) => panic!("three steps do not join the ends"),
+    }
+}
+
+#[test]
+fn settings_out_of_range_are_errors() {
+    let cfg = FieldPlannerConfig {
+        flow: FlowConfig { step: -1.0, ..FlowConfig::default() },
+        ..FieldPlannerConfig::default()
+    };
+    let err = FieldPlanner::new("test", constant(), cfg).unwrap_err();
+    assert!(err.to_string().contains("flow.step"), "{err}");
+}
+
+#[test]
+fn the_documented_config_parses_to_the_defaults() {
+    // docs/formats.md, "Planner configs", with its defaults spelled out.
+    let text = r#"
+smoothing = true
+[flow]
+step = 0.01
+max_step = 0.02
+stop_distance = 0.02
+max_steps = 500
+stall_window = 50
+stall_fraction = 0.02
+[omanip]
+max_depth = 2
+waypoint_translation = 0.01
+waypoint_rotation = 0.05
+max_joint_step = 0.3
+transit_step = 0.25
+first_waypoint_attempts = 4
+[omanip.ik]
+restarts = 10
+[validation]
+hand_translation = 0.005
+hand_rotation = 0.05
+match_tolerance = 1e-6
+[validation.arm]
+resolution = 0.005
+[rmp]
+dt = 0.01
+"#;
+    let cfg: FieldPlannerConfig = toml::from_str(text).unwrap();
+    assert_eq!(cfg, FieldPlannerConfig::default());
+    let err = toml::from_str::<FieldPlannerConfig>("[omanip]\nmax_dept = 1\n").unwrap_err();
+    assert!(err.to_string().contains("max_dept"), "{err}");
+}

@@ -1,0 +1,638 @@
+//! OManip (paper Alg. 1): the arm's motion along an object path, with decouple and regrasps.
+//!
+//! - [`omanip`]: for a [`Problem`] and an object path from its start to its goal, the
+//!   [`Segment`]s and [`Regrasp`]s that carry the object along it, or a failure with counts.
+//!   Reusable by every planner: the field planners pass the flow of Eq. 13 as the path function
+//!   for decouple's halves, a baseline with a path of its own passes [`straight_path`].
+//! - [`straight_path`]: the object path function of a straight interpolation.
+//!
+//! # The algorithm
+//!
+//! An object path that fails the object check of the validator ([`check_object_path`]:
+//! collisions, workspace) is not tried with any grasp. Otherwise, for each grasp in score
+//! order (the problem's order, best first), the object path is densified (at most [`OManipConfig::waypoint_translation`] and
+//! [`OManipConfig::waypoint_rotation`] between waypoints, by `Pose::interpolate`), and the
+//! hand's targets `world_from_hand = world_from_obj * obj_from_grasp` are solved by trajectory
+//! IK, warm-started from waypoint to waypoint with the continuity bound
+//! [`OManipConfig::max_joint_step`]; the joint path must then pass [`check_joint_path`] with the
+//! object [`Attached`] (arm and held object collision-free, limits, continuity). The first
+//! grasp that passes gives the motion.
+//!
+//! When no grasp passes, decouple proposes the intermediate pose p_c: the start rotated in
+//! place about the rotation axis (roll, pitch or yaw) whose angle is farthest from its goal
+//! value, that angle set to the goal's (paper Sec. III-E). OManip then recurses on
+//! (p_s, p_c) and (p_c, p_g), each half's object path from the path function, down to
+//! [`OManipConfig::max_depth`] levels; the halves' motions are joined at p_c. Where the grasp
+//! changes at p_c the plan has a [`Regrasp`].
+//!
+//! # Choices where the paper is silent
+//!
+//! - Alg. 1 as printed calls decouple inside the grasp loop, after each failing grasp; since
+//!   the recursion does not depend on the grasp, that repeats the same work. Here (as SPEC.md
+//!   §6 says) every grasp is tried on the whole path first, and decouple runs once after all
+//!   have failed.
+//! - The second half starts with the grasp the first half ends with (no regrasp when that
+//!   grasp can go on), then the others in score order.
+//! - When the in-place rotation would reach an end of the sub-problem already (a sub-problem
+//!   that is itself one in-place rotation), p_c is the halfway rotation about that axis; a
+//!   sub-problem with no rotation to separate (translation only) is not decoupled.
+//! - A regrasp: the object rests at p_c (it is not checked to be supported there); the hand
+//!   lets go, and the arm moves in joint space (linearly, at most
+//!   [`OManipConfig::transit_step`] per waypoint) from the last configuration of the first
+//!   grasp to the first of the next, with the hand free: checked against the scene and itself,
+//!   and the arm's links other than the hand against the object resting at p_c
+//!   ([`check_transit`]). Approach and retreat motions of the hand are not planned.
+//! - For each grasp, the hand must first reach the last waypoint collision-free (a cheap filter);
+//!   then the first waypoint is solved from the held configuration (or the robot's home), and
+//!   the trajectory followed from there; when that fails (IK, continuity, collision, transit),
+//!   from the last waypoint's solution (the same IK branch), then from random configurations,
+//!   [`OManipConfig::first_waypoint_attempts`] tries in all. A grasp that goes on across a
+//!   junction goes on from exactly its configuration, once.
+//! - Smoothing ([`smooth`]) is a separate step after OManip, so that a planner can time it
+//!   apart; each smoothed segment is re-validated and falls back to its IK waypoints.
+
+use std::time::Instant;
+
+use pomnetf_geometry::math::Isometry3;
+use pomnetf_geometry::{Pose, PoseMetric, Real};
+use pomnetf_kinematics::collision::{CollisionWorkspace, check_q};
+use pomnetf_kinematics::ik::{self, IkWorkspace, TrajectoryFailureKind, TrajectoryOutcome};
+use pomnetf_kinematics::{Attached, IkConfig, PathCheck, PathCheckConfig, check_joint_path};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
+
+use crate::error::{Error, Result};
+use crate::plan::{FailureReason, OManipStats, Problem, Regrasp, Segment, SmoothingStats};
+use crate::rmp::{RmpConfig, poses_at, smooth_segment};
+use crate::validate::{
+    ObjectPathFailure, PlanValidationConfig, ValidationConfig, check_object_path, check_segment,
+    check_transit,
+};
+
+/// Settings of [`omanip`]; every default is documented.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OManipConfig {
+    /// Recursion levels of decouple (0: no decouple, one grasp must carry the object all the
+    /// way). Default: 2 (at most 3 grasp changes).
+    pub max_depth: usize,
+    /// Largest translation between IK waypoints along the object path, m. Default: 0.01.
+    pub waypoint_translation: Real,
+    /// Largest rotation between IK waypoints, rad. Default: 0.05 (about 3 degrees).
+    pub waypoint_rotation: Real,
+    /// Continuity bound of the trajectory IK: the largest change of any joint between
+    /// consecutive waypoints, rad or m. Default: 0.3 (below the validator's 0.5).
+    pub max_joint_step: Real,
+    /// Largest change of any joint between the waypoints of a regrasp transit, rad or m.
+    /// Default: 0.25.
+    pub transit_step: Real,
+    /// IK solutions tried for the first waypoint of a grasp when the previous ones collide.
+    /// Default: 4.
+    pub first_waypoint_attempts: usize,
+    /// The IK solver. Default: `IkConfig::default()` with 10 restarts (1 mm, 0.01 rad).
+    pub ik: IkConfig,
+    /// The joint path check of each grasp's motion. Default: `PathCheckConfig::default()`.
+    pub path_check: PathCheckConfig,
+    /// The object check each (sub-)path must pass before grasps are tried on it: a path that
+    /// fails it would fail the plan's validation whatever the grasp. Default:
+    /// `ValidationConfig::default()` (the validator's).
+    pub object_check: ValidationConfig,
+}
+
+/// What [`omanip`] returns.
+#[derive(Debug, Clone, PartialEq)]
+pub enum OManipOutcome {
+    /// The motion.
+    Solved(OManipSolution),
+    /// No motion, and why.
+    Failed(OManipFailure),
+}
+
+/// The arm's motion along an object path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OManipSolution {
+    /// Segments in order, one grasp each.
+    pub segments: Vec<Segment>,
+    /// The grasp changes between them.
+    pub regrasps: Vec<Regrasp>,
+    /// Counts.
+    pub stats: OManipStats,
+}
+
+/// No motion along an object path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OManipFailure {
+    /// [`FailureReason::NoGrasps`], [`FailureReason::NoArmMotion`] or
+    /// [`FailureReason::TimeLimit`].
+    pub reason: FailureReason,
+    /// Counts.
+    pub stats: OManipStats,
+}
+
+impl Default for OManipConfig {
+    fn default() -> OManipConfig {
+        OManipConfig {
+            max_depth: 2,
+            waypoint_translation: 0.01,
+            waypoint_rotation: 0.05,
+            max_joint_step: 0.3,
+            transit_step: 0.25,
+            first_waypoint_attempts: 4,
+            ik: IkConfig { restarts: 10, ..IkConfig::default() },
+            path_check: PathCheckConfig::default(),
+            object_check: ValidationConfig::default(),
+        }
+    }
+}
+
+impl OManipConfig {
+    /// Refuses settings with which OManip cannot work.
+    pub fn check(&self) -> Result<()> {
+        for (what, value) in [
+            ("omanip.waypoint_translation", self.waypoint_translation),
+            ("omanip.waypoint_rotation", self.waypoint_rotation),
+            ("omanip.max_joint_step", self.max_joint_step),
+            ("omanip.transit_step", self.transit_step),
+            ("omanip.path_check.resolution", self.path_check.resolution),
+            ("omanip.path_check.max_joint_step", self.path_check.max_joint_step),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(Error::InvalidValue {
+                    what: what.into(),
+                    value,
+                    reason: "must be positive",
+                });
+            }
+        }
+        if self.first_waypoint_attempts == 0 {
+            return Err(Error::InvalidValue {
+                what: "omanip.first_waypoint_attempts".into(),
+                value: 0.0,
+                reason: "must be at least 1",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// RMP smoothing of each segment of `solution` (Alg. 1, line 12; [`smooth_segment`]), each
+/// smoothed segment re-validated alone by [`check_segment`]: its object poses are the original
+/// ones at the smoothed configurations' progress ([`poses_at`]), so the object path keeps its
+/// geometry. A segment whose smoothed motion fails the check keeps its IK waypoints (counted in
+/// [`SmoothingStats::fallbacks`]), as does one the smoother returned unchanged
+/// ([`SmoothingStats::unchanged`]). The ends of every segment stay where they were, so the
+/// regrasp transits still join them.
+pub fn smooth(
+    problem: &Problem<'_>,
+    segments: &mut [Segment],
+    rmp: &RmpConfig,
+    validation: &PlanValidationConfig,
+) -> SmoothingStats {
+    let mut stats = SmoothingStats { enabled: true, ..SmoothingStats::default() };
+    for (index, segment) in segments.iter_mut().enumerate() {
+        let report = smooth_segment(problem.robot(), &segment.joint_path, rmp);
+        if !report.stats.smoothed() {
+            stats.unchanged += 1;
+            continue;
+        }
+        let candidate = Segment {
+            grasp: segment.grasp,
+            object_path: poses_at(&segment.object_path, &report.progress),
+            joint_path: report.trajectory,
+            smoothed: true,
+        };
+        if check_segment(problem, index, &candidate, validation).is_ok() {
+            *segment = candidate;
+            stats.smoothed += 1;
+        } else {
+            stats.fallbacks += 1;
+        }
+    }
+    stats
+}
+
+/// The straight object path from `start` to `goal` (OManip densifies it): the path function
+/// of decouple's halves for a planner whose path is not from a field.
+pub fn straight_path(start: &Pose, goal: &Pose) -> Option<Vec<Pose>> {
+    Some(vec![*start, *goal])
+}
+
+/// OManip (see the module docs) along `path`, which runs from the problem's start to its goal;
+/// `replan(a, b)` gives the object path of a half from `a` to `b`, or `None` when it has none.
+/// Gives up with [`FailureReason::TimeLimit`] after `deadline`. Errors only on broken input (a
+/// path pose that is not finite, a robot that does not fit its IK).
+pub fn omanip(
+    problem: &Problem<'_>,
+    path: &[Pose],
+    replan: &mut dyn FnMut(&Pose, &Pose) -> Option<Vec<Pose>>,
+    cfg: &OManipConfig,
+    deadline: Instant,
+) -> Result<OManipOutcome> {
+    cfg.check()?;
+    if let Some(index) = path.iter().position(|p| !p.is_finite()) {
+        return Err(Error::InvalidValue {
+            what: format!("object path pose {index}"),
+            value: Real::NAN,
+            reason: "every object pose must be finite",
+        });
+    }
+    if problem.grasps().is_empty() {
+        let stats = OManipStats::default();
+        return Ok(OManipOutcome::Failed(OManipFailure { reason: FailureReason::NoGrasps, stats }));
+    }
+    let mut ctx = Ctx {
+        problem,
+        cfg,
+        replan,
+        deadline,
+        started: Instant::now(),
+        timed_out: false,
+        top_failure: None,
+        stats: OManipStats::default(),
+        ik_ws: IkWorkspace::new(problem.robot()),
+        collision_ws: CollisionWorkspace::new(problem.robot()),
+        rng: ChaCha8Rng::seed_from_u64(cfg.ik.seed),
+    };
+    let res = ctx.solve(path, None, 0)?;
+    let stats = ctx.stats;
+    Ok(match res {
+        Some(chain) => OManipOutcome::Solved(OManipSolution {
+            segments: chain.segments,
+            regrasps: chain.regrasps,
+            stats,
+        }),
+        None if ctx.timed_out => OManipOutcome::Failed(OManipFailure {
+            reason: FailureReason::TimeLimit { elapsed_s: ctx.started.elapsed().as_secs_f64() },
+            stats,
+        }),
+        None if ctx.top_failure.is_some() && stats.decouples == 0 => {
+            let failure = ctx.top_failure.expect("checked");
+            OManipOutcome::Failed(OManipFailure {
+                reason: FailureReason::InvalidObjectPath { failure },
+                stats,
+            })
+        }
+        None => OManipOutcome::Failed(OManipFailure {
+            reason: FailureReason::NoArmMotion { max_depth: cfg.max_depth },
+            stats,
+        }),
+    })
+}
+
+/// The arm holding the object at the start of a sub-problem: with which grasp, in which
+/// configuration.
+#[derive(Debug, Clone)]
+struct Held {
+    grasp: usize,
+    q: Vec<Real>,
+}
+
+/// The motion of a sub-problem. `lead_transit` is set when it starts with another grasp than
+/// the held one: the arm's transit to its first configuration.
+#[derive(Debug)]
+struct Chain {
+    segments: Vec<Segment>,
+    regrasps: Vec<Regrasp>,
+    lead_transit: Option<Vec<Vec<Real>>>,
+}
+
+struct Ctx<'c, 'a> {
+    problem: &'c Problem<'a>,
+    cfg: &'c OManipConfig,
+    replan: &'c mut dyn FnMut(&Pose, &Pose) -> Option<Vec<Pose>>,
+    deadline: Instant,
+    started: Instant,
+    timed_out: bool,
+    /// Why the whole path failed the object check, if it did.
+    top_failure: Option<ObjectPathFailure>,
+    stats: OManipStats,
+    ik_ws: IkWorkspace,
+    collision_ws: CollisionWorkspace,
+    rng: ChaCha8Rng,
+}
+
+impl Ctx<'_, '_> {
+    /// Alg. 1 on `path` (from its first pose to its last), the arm in state `held` at its start
+    /// (`None` at the problem's start).
+    fn solve(&mut self, path: &[Pose], held: Option<&Held>, depth: usize) -> Result<Option<Chain>> {
+        self.stats.max_depth = self.stats.max_depth.max(depth);
+        let dense = densify(path, self.cfg.waypoint_translation, self.cfg.waypoint_rotation);
+        // An object path that fails the object check fails the plan's validation whatever the
+        // grasp: no grasp is tried on it (decouple still is).
+        let (first, last) = (dense[0], *dense.last().expect("a path has poses"));
+        let object_check = check_object_path(
+            self.problem.scene(),
+            self.problem.object(),
+            &dense,
+            &first,
+            &last,
+            &PoseMetric::default(),
+            &self.cfg.object_check,
+        );
+        if let Err(failure) = object_check {
+            self.stats.invalid_paths += 1;
+            if depth == 0 {
+                self.top_failure = Some(failure);
+            }
+        }
+        let n_grasps = if object_check.is_ok() { self.problem.grasps().len() } else { 0 };
+        let order = held
+            .map(|h| h.grasp)
+            .filter(|_| n_grasps > 0)
+            .into_iter()
+            .chain((0..n_grasps).filter(|&g| Some(g) != held.map(|h| h.grasp)));
+        for grasp in order {
+            if Instant::now() > self.deadline {
+                self.timed_out = true;
+                return Ok(None);
+            }
+            if let Some(chain) = self.try_grasp(&dense, grasp, held)? {
+                return Ok(Some(chain));
+            }
+        }
+        if depth >= self.cfg.max_depth {
+            return Ok(None);
+        }
+        let (start, goal) = (path[0], *path.last().expect("a path has poses"));
+        let Some(mid) = decouple(&start, &goal) else { return Ok(None) };
+        let scene = self.problem.scene();
+        if !scene.in_workspace(&mid)
+            || pomnetf_geometry::distance::signed_distance(
+                scene,
+                self.problem.object(),
+                &mid.to_isometry(),
+            ) <= 0.0
+        {
+            return Ok(None);
+        }
+        self.stats.decouples += 1;
+        let Some(first_path) = self.replan_half(&start, &mid) else { return Ok(None) };
+        let Some(first) = self.solve(&first_path, held, depth + 1)? else { return Ok(None) };
+        let last = first.segments.last().expect("a chain has segments");
+        let held_mid = Held {
+            grasp: last.grasp.index,
+            q: last.joint_path.last().expect("a segment has waypoints").clone(),
+        };
+        let Some(second_path) = self.replan_half(&mid, &goal) else { return Ok(None) };
+        let Some(second) = self.solve(&second_path, Some(&held_mid), depth + 1)? else {
+            return Ok(None);
+        };
+        Ok(Some(join(first, second, &mid)))
+    }
+
+    fn replan_half(&mut self, a: &Pose, b: &Pose) -> Option<Vec<Pose>> {
+        self.stats.replans += 1;
+        let res = (self.replan)(a, b).filter(|p| {
+            let metric = PoseMetric::default();
+            p.len() >= 2
+                && p.iter().all(Pose::is_finite)
+                && metric.distance(&p[0], a) < 1e-6
+                && metric.distance(p.last().expect("len >= 2"), b) < 1e-6
+        });
+        if res.is_none() {
+            self.stats.replan_failures += 1;
+        }
+        res
+    }
+
+    /// One grasp along the dense path, from the arm's state `held`.
+    fn try_grasp(
+        &mut self,
+        dense: &[Pose],
+        grasp: usize,
+        held: Option<&Held>,
+    ) -> Result<Option<Chain>> {
+        let problem = self.problem;
+        let robot = problem.robot();
+        self.stats.grasps_tried += 1;
+        let obj_from_grasp = problem.grasps()[grasp].obj_from_grasp;
+        let base_from_world = problem.scene().world_from_base.inverse();
+        let targets: Vec<Isometry3<Real>> =
+            dense.iter().map(|p| base_from_world * p.to_isometry() * obj_from_grasp).collect();
+        let attached =
+            Attached { object: problem.object(), tool_from_obj: obj_from_grasp.inverse() };
+        let continuing = held.is_some_and(|h| h.grasp == grasp);
+        let home = robot.home();
+        // The hand must reach the last waypoint collision-free at all: a cheap filter, and its
+        // configuration seeds the second try at the first waypoint (the same IK branch).
+        let last = targets.len() - 1;
+        let seed_last: &[Real] = if continuing { &held.expect("continuing").q } else { &home };
+        let Some(q_last) = self.free_ik(&targets[last], seed_last, &attached) else {
+            self.stats.unreachable += 1;
+            return Ok(None);
+        };
+        // The first waypoint from the held configuration (or home), then from the last
+        // waypoint's solution, then from random configurations. A held grasp goes on from
+        // exactly its configuration, once.
+        let attempts = if continuing { 1 } else { self.cfg.first_waypoint_attempts };
+        let mut failure = Attempt::Unreachable;
+        for attempt in 0..attempts {
+            let seed = match attempt {
+                0 => held.map_or_else(|| home.clone(), |h| h.q.clone()),
+                1 => q_last.clone(),
+                _ => robot.random_q(&mut self.rng),
+            };
+            let Some(q0) = self.free_ik(&targets[0], &seed, &attached) else {
+                continue;
+            };
+            if continuing && held.is_some_and(|h| h.q != q0) {
+                // IK moved off the held configuration: not a continuation.
+                break;
+            }
+            match self.follow(dense, &targets, grasp, &q0, held, &attached)? {
+                Ok(chain) => return Ok(Some(chain)),
+                Err(f) => failure = f,
+            }
+        }
+        match failure {
+            Attempt::Unreachable => self.stats.unreachable += 1,
+            Attempt::Jump => self.stats.jumps += 1,
+            Attempt::Collision => self.stats.collisions += 1,
+            Attempt::Transit => self.stats.transit_failures += 1,
+        }
+        Ok(None)
+    }
+
+    /// A collision-free IK solution (with the object attached) for one target from `seed`.
+    fn free_ik(
+        &mut self,
+        target: &Isometry3<Real>,
+        seed: &[Real],
+        attached: &Attached<'_>,
+    ) -> Option<Vec<Real>> {
+        let problem = self.problem;
+        let robot = problem.robot();
+        let mut q = vec![0.0; robot.dof()];
+        let report = ik::solve_with(
+            robot,
+            target,
+            seed,
+            &self.cfg.ik,
+            &mut self.rng,
+            &mut self.ik_ws,
+            &mut q,
+        );
+        let free = report.solved
+            && check_q(
+                robot,
+                problem.scene(),
+                &q,
+                Some(attached),
+                &self.cfg.path_check.collision,
+                &mut self.collision_ws,
+            )
+            .is_none();
+        free.then_some(q)
+    }
+
+    /// The motion of one grasp from the first configuration `q0`: the transit from the held
+    /// configuration when the grasp changes, the trajectory IK, the joint path check.
+    fn follow(
+        &mut self,
+        dense: &[Pose],
+        targets: &[Isometry3<Real>],
+        grasp: usize,
+        q0: &[Real],
+        held: Option<&Held>,
+        attached: &Attached<'_>,
+    ) -> Result<std::result::Result<Chain, Attempt>> {
+        let problem = self.problem;
+        let (robot, scene) = (problem.robot(), problem.scene());
+        let lead_transit = match held {
+            Some(h) if h.grasp != grasp => {
+                let transit = transit_path(&h.q, q0, self.cfg.transit_step);
+                let rest = &dense[0];
+                let check = check_transit(
+                    robot,
+                    scene,
+                    problem.object(),
+                    rest,
+                    &transit,
+                    &self.cfg.path_check,
+                );
+                if check.is_err() {
+                    return Ok(Err(Attempt::Transit));
+                }
+                Some(transit)
+            }
+            _ => None,
+        };
+        let trajectory =
+            ik::solve_trajectory(robot, targets, q0, &self.cfg.ik, self.cfg.max_joint_step)?;
+        let joint_path = match trajectory {
+            TrajectoryOutcome::Solved(path) => path,
+            TrajectoryOutcome::Failed(f) => {
+                self.stats.waypoints += f.index;
+                return Ok(Err(match f.kind {
+                    TrajectoryFailureKind::Unreachable { .. } => Attempt::Unreachable,
+                    TrajectoryFailureKind::Jump { .. } => Attempt::Jump,
+                }));
+            }
+        };
+        self.stats.waypoints += joint_path.len();
+        if let PathCheck::Invalid(_) =
+            check_joint_path(robot, scene, &joint_path, Some(attached), &self.cfg.path_check)
+        {
+            return Ok(Err(Attempt::Collision));
+        }
+        let segment = Segment {
+            grasp: problem.plan_grasp(grasp),
+            object_path: dense.to_vec(),
+            joint_path,
+            smoothed: false,
+        };
+        Ok(Ok(Chain { segments: vec![segment], regrasps: Vec::new(), lead_transit }))
+    }
+}
+
+/// Why one try of a grasp failed (the last try's reason is counted).
+#[derive(Debug, Clone, Copy)]
+enum Attempt {
+    Unreachable,
+    Jump,
+    Collision,
+    Transit,
+}
+
+/// The two halves' motions joined at `mid`: merged into one segment where the second goes on
+/// with the first's grasp from the same configuration, a regrasp otherwise.
+fn join(mut first: Chain, second: Chain, mid: &Pose) -> Chain {
+    let offset = first.segments.len();
+    let mut second_segments = second.segments.into_iter();
+    let head = second_segments.next().expect("a chain has segments");
+    let mut shift = offset;
+    match second.lead_transit {
+        None => {
+            // Same grasp, same configuration at mid: one segment.
+            let last = first.segments.last_mut().expect("a chain has segments");
+            last.object_path.extend_from_slice(&head.object_path[1..]);
+            last.joint_path.extend_from_slice(&head.joint_path[1..]);
+            shift = offset - 1;
+        }
+        Some(transit) => {
+            first.regrasps.push(Regrasp { pose: *mid, before: offset - 1, after: offset, transit });
+            first.segments.push(head);
+        }
+    }
+    first.segments.extend(second_segments);
+    first.regrasps.extend(second.regrasps.into_iter().map(|r| Regrasp {
+        before: r.before + shift,
+        after: r.after + shift,
+        ..r
+    }));
+    first
+}
+
+/// Decouple's intermediate pose for the sub-problem `start` to `goal`: `start` rotated in place
+/// about the axis whose angle is farthest from its goal value, that angle set to the goal's
+/// (to half the way when that already is the goal). `None` when no angle differs.
+pub fn decouple(start: &Pose, goal: &Pose) -> Option<Pose> {
+    const SAME: Real = 1e-6;
+    let d = start.delta(goal);
+    let (axis, diff) = (3..6).map(|i| (i, d[i])).max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+    if diff.abs() < SAME {
+        return None;
+    }
+    let mut a = start.to_array();
+    a[axis] += diff;
+    let mid = Pose::from_array(a);
+    let at_goal = PoseMetric::default().distance(&mid, goal) < SAME;
+    if !at_goal {
+        return Some(mid);
+    }
+    let mut half = start.to_array();
+    half[axis] += diff / 2.0;
+    Some(Pose::from_array(half))
+}
+
+/// `path` with poses interpolated in between so that consecutive poses are at most
+/// `max_translation` (m) and `max_rotation` (rad) apart.
+pub fn densify(path: &[Pose], max_translation: Real, max_rotation: Real) -> Vec<Pose> {
+    let mut res = Vec::with_capacity(path.len());
+    res.extend(path.first().copied());
+    for w in path.windows(2) {
+        let n = PoseMetric::steps_between(&w[0], &w[1], max_translation, max_rotation);
+        for k in 1..n {
+            res.push(w[0].interpolate(&w[1], k as Real / n as Real));
+        }
+        res.push(w[1]);
+    }
+    res
+}
+
+/// The straight joint-space path from `a` to `b` (both included), at most `step` per joint
+/// between waypoints.
+pub fn transit_path(a: &[Real], b: &[Real], step: Real) -> Vec<Vec<Real>> {
+    let largest = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, Real::max);
+    let n = ((largest / step).ceil() as usize).max(1);
+    (0..=n)
+        .map(|k| {
+            let s = k as Real / n as Real;
+            a.iter().zip(b).map(|(x, y)| x + (y - x) * s).collect()
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests;

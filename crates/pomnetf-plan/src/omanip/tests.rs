@@ -1,0 +1,159 @@
+use std::f64::consts::PI;
+
+use super::*;
+use crate::plan::PlanGrasp;
+
+#[track_caller]
+fn check_decouple(start: Pose, goal: Pose, expect: Option<Pose>) {
+    let got = decouple(&start, &goal);
+    match (got, expect) {
+        (None, None) => {}
+        (Some(g), Some(e)) => {
+            assert!(PoseMetric::default().distance(&g, &e) < 1e-9, "{g:?} != {e:?}")
+        }
+        _ => panic!("decouple({start:?}, {goal:?}) = {got:?}, expected {expect:?}"),
+    }
+}
+
+#[test]
+fn decouple_rotates_in_place_about_the_farthest_axis() {
+    let start = Pose::new(0.3, 0.1, 0.2, 0.1, 0.2, 0.3);
+    // Pitch is farthest from its goal value: set it, keep the position and the other angles.
+    let goal = Pose::new(0.6, -0.1, 0.3, 0.5, -1.0, 0.0);
+    check_decouple(start, goal, Some(Pose::new(0.3, 0.1, 0.2, 0.1, -1.0, 0.3)));
+    // Wrapped differences: yaw 3.0 to -3.0 is 0.28 rad, less than roll's 0.5.
+    let start = Pose::new(0.3, 0.1, 0.2, 0.0, 0.0, 3.0);
+    let goal = Pose::new(0.6, 0.1, 0.2, 0.5, 0.0, -3.0);
+    check_decouple(start, goal, Some(Pose::new(0.3, 0.1, 0.2, 0.5, 0.0, 3.0)));
+}
+
+#[test]
+fn decouple_halves_a_rotation_in_place_and_refuses_a_translation() {
+    let start = Pose::new(0.3, 0.1, 0.2, 0.0, 0.0, 0.0);
+    let flipped = Pose::new(0.3, 0.1, 0.2, PI, 0.0, 0.0);
+    check_decouple(start, flipped, Some(Pose::new(0.3, 0.1, 0.2, PI / 2.0, 0.0, 0.0)));
+    check_decouple(start, Pose::new(0.6, -0.1, 0.3, 0.0, 0.0, 0.0), None);
+    check_decouple(start, start, None);
+}
+
+#[test]
+fn densify_bounds_the_steps_and_keeps_the_poses() {
+    let path = [
+        Pose::new(0.3, 0.1, 0.2, 0.0, 0.0, 0.0),
+        Pose::new(0.35, 0.1, 0.2, 0.0, 0.0, 0.0),
+        Pose::new(0.35, 0.1, 0.2, 0.0, 0.0, 1.0),
+    ];
+    let dense = densify(&path, 0.01, 0.05);
+    assert_eq!(dense.len(), 1 + 5 + 20);
+    assert_eq!(dense[0], path[0]);
+    assert_eq!(dense[5], path[1]);
+    assert_eq!(dense[25], path[2]);
+    for w in dense.windows(2) {
+        assert!(w[0].translation_distance(&w[1]) <= 0.01 + 1e-12);
+        assert!(w[0].rotation_angle(&w[1]) <= 0.05 + 1e-12);
+    }
+    assert_eq!(densify(&path[..1], 0.01, 0.05), vec![path[0]]);
+}
+
+#[test]
+fn transit_paths_are_straight_and_bounded() {
+    let path = transit_path(&[0.0, 1.0], &[1.0, 0.5], 0.25);
+    assert_eq!(
+        path,
+        vec![vec![0.0, 1.0], vec![0.25, 0.875], vec![0.5, 0.75], vec![0.75, 0.625], vec![1.0, 0.5]]
+    );
+    assert_eq!(transit_path(&[0.5], &[0.5], 0.25), vec![vec![0.5], vec![0.5]]);
+}
+
+fn segment(grasp: usize, poses: &[Pose], q: &[Real]) -> Segment {
+    Segment {
+        grasp: PlanGrasp {
+            index: grasp,
+            obj_from_grasp: Pose::default(),
+            width: 0.05,
+            opening: 0.06,
+            score: 0.9,
+        },
+        object_path: poses.to_vec(),
+        joint_path: q.iter().map(|v| vec![*v]).collect(),
+        smoothed: false,
+    }
+}
+
+#[test]
+fn join_merges_a_continued_grasp_and_records_a_regrasp_otherwise() {
+    let p = |x: Real| Pose::new(x, 0.0, 0.2, 0.0, 0.0, 0.0);
+    let first = || Chain {
+        segments: vec![segment(0, &[p(0.0), p(0.1)], &[0.0, 0.1])],
+        regrasps: Vec::new(),
+        lead_transit: None,
+    };
+    // The same grasp goes on from the same configuration: one segment, junction once.
+    let second = Chain {
+        segments: vec![segment(0, &[p(0.1), p(0.2)], &[0.1, 0.2])],
+        regrasps: Vec::new(),
+        lead_transit: None,
+    };
+    let joined = join(first(), second, &p(0.1));
+    assert_eq!(joined.segments.len(), 1);
+    assert_eq!(joined.segments[0].object_path, vec![p(0.0), p(0.1), p(0.2)]);
+    assert_eq!(joined.segments[0].joint_path, vec![vec![0.0], vec![0.1], vec![0.2]]);
+    assert!(joined.regrasps.is_empty());
+    // Another grasp, then a regrasp inside the second half: indices shift past the first.
+    let inner = Regrasp { pose: p(0.2), before: 0, after: 1, transit: vec![vec![0.2], vec![0.3]] };
+    let second = Chain {
+        segments: vec![
+            segment(1, &[p(0.1), p(0.2)], &[0.5, 0.2]),
+            segment(2, &[p(0.2), p(0.3)], &[0.3, 0.4]),
+        ],
+        regrasps: vec![inner],
+        lead_transit: Some(vec![vec![0.1], vec![0.5]]),
+    };
+    let joined = join(first(), second, &p(0.1));
+    assert_eq!(joined.segments.iter().map(|s| s.grasp.index).collect::<Vec<_>>(), [0, 1, 2]);
+    let pairs: Vec<(usize, usize)> = joined.regrasps.iter().map(|r| (r.before, r.after)).collect();
+    assert_eq!(pairs, [(0, 1), (1, 2)]);
+    assert_eq!(joined.regrasps[0].pose, p(0.1));
+    assert_eq!(joined.regrasps[0].transit, vec![vec![0.1], vec![0.5]]);
+}
+
+#[test]
+fn settings_out_of_range_are_refused() {
+    let cfg = OManipConfig { waypoint_translation: 0.0, ..OManipConfig::default() };
+    let err = cfg.check().unwrap_err().to_string();
+    assert!(err.contains("omanip.waypoint_translation"), "{err}");
+    let cfg = OManipConfig { first_waypoint_attempts: 0, ..OManipConfig::default() };
+    assert!(cfg.check().is_err());
+    OManipConfig::default().check().unwrap();
+}
+
+#[test]
+fn omanip_carries_a_given_path_as_a_baseline_would() {
+    use pomnetf_geometry::{Object, Scene};
+    use pomnetf_kinematics::Robot;
+    use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
+
+    let scene = Scene::builtin("tabletop").unwrap();
+    let object = Object::builtin("004_sugar_box").unwrap();
+    let robot = Robot::panda();
+    let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
+    let start = Pose::new(0.35, 0.18, 0.1, 0.0, 0.0, 0.0);
+    let goal = Pose::new(0.35, 0.18, 0.1, PI, 0.0, 0.0);
+    let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal).unwrap();
+    let deadline = Instant::now() + std::time::Duration::from_secs(10);
+    let cfg = OManipConfig::default();
+    let outcome = omanip(&problem, &[start, goal], &mut straight_path, &cfg, deadline).unwrap();
+    let OManipOutcome::Solved(solution) = outcome else { panic!("{outcome:?}") };
+    assert!(!solution.regrasps.is_empty() && solution.stats.decouples >= 1);
+    assert_eq!(solution.segments.len(), solution.regrasps.len() + 1);
+    // Each segment's object path is densified: waypoints at most 1 cm and 0.05 rad apart.
+    for s in &solution.segments {
+        assert_eq!(s.object_path.len(), s.joint_path.len());
+        for w in s.object_path.windows(2) {
+            assert!(w[0].rotation_angle(&w[1]) <= cfg.waypoint_rotation + 1e-9);
+        }
+    }
+    // A NaN pose in a given path is broken input.
+    let nan = Pose { x: Real::NAN, ..start };
+    assert!(omanip(&problem, &[start, nan, goal], &mut straight_path, &cfg, deadline).is_err());
+}

@@ -1,0 +1,179 @@
+//! `pomnetf plan`: one planning query with a trained field (the flow of Eq. 13, then OManip,
+//! RMP smoothing and the shared validation of `pomnetf_plan`); the full plan JSON to `--out`
+//! and a summary on stdout.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use clap::Args;
+use pomnetf_field::eval::FieldEvaluator;
+use pomnetf_field::train::Variant;
+use pomnetf_kinematics::Robot;
+use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
+use pomnetf_plan::{FieldPlanner, FieldPlannerConfig, Limits, PlanOutcome, Planner, Problem};
+use serde_json::{Value, json};
+
+use crate::{Collision, load_object, load_scene, parse_pose};
+
+/// `pomnetf plan`.
+#[derive(Debug, Args)]
+pub(crate) struct PlanArgs {
+    /// A built-in scene (tabletop, u_tunnel, cabinet) or a scene TOML file; it must be the
+    /// scene the checkpoint was trained on.
+    #[arg(long)]
+    scene: String,
+    /// A built-in object name or an .obj/.stl mesh file.
+    #[arg(long)]
+    object: String,
+    /// The start object pose `x,y,z,roll,pitch,yaw` (meters, radians).
+    #[arg(long, allow_hyphen_values = true)]
+    start: String,
+    /// The goal object pose `x,y,z,roll,pitch,yaw`.
+    #[arg(long, allow_hyphen_values = true)]
+    goal: String,
+    /// A checkpoint folder written by `pomnetf train` (the field planners need one).
+    #[arg(long)]
+    checkpoint: Option<PathBuf>,
+    /// The planner; a field planner's name must match the checkpoint's variant.
+    #[arg(long, value_enum, default_value_t = PlannerArg::PomNetf)]
+    planner: PlannerArg,
+    /// A TOML file of planner settings (`[flow]`, `[omanip]`, `[validation]`, `smoothing`,
+    /// `[rmp]`; see docs/formats.md).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Seed of the grasp sampler.
+    #[arg(long, default_value_t = 0)]
+    grasp_seed: u64,
+    /// Wall-clock budget of the planner, seconds.
+    #[arg(long, default_value_t = Limits::default().time_s)]
+    time_limit: f64,
+    /// Collision geometry of mesh objects.
+    #[arg(long, value_enum, default_value_t = Collision::Hull)]
+    collision: Collision,
+    /// Where the plan JSON goes (written only when a plan is found).
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// The planners of Table I.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum PlannerArg {
+    /// The field planner on a POM-NeTF checkpoint.
+    PomNetf,
+    /// The field planner on an NTFields checkpoint.
+    Ntfields,
+    /// The field planner on a P-NTFields checkpoint.
+    PNtfields,
+    /// RRT-Connect in SE(3), then OManip (not yet available).
+    RrtConnect,
+    /// The JIST-like planner (not yet available).
+    Jist,
+}
+
+impl PlannerArg {
+    fn name(self) -> &'static str {
+        match self {
+            PlannerArg::PomNetf => "pom-netf",
+            PlannerArg::Ntfields => "ntfields",
+            PlannerArg::PNtfields => "p-ntfields",
+            PlannerArg::RrtConnect => "rrt-connect",
+            PlannerArg::Jist => "jist",
+        }
+    }
+
+    /// The checkpoint variant of a field planner.
+    fn variant(self) -> Option<Variant> {
+        match self {
+            PlannerArg::PomNetf => Some(Variant::PomNetf),
+            PlannerArg::Ntfields => Some(Variant::Ntfields),
+            PlannerArg::PNtfields => Some(Variant::PNtfields),
+            PlannerArg::RrtConnect | PlannerArg::Jist => None,
+        }
+    }
+}
+
+/// Runs `pomnetf plan`; the summary JSON.
+pub(crate) fn run_plan(args: &PlanArgs) -> anyhow::Result<Value> {
+    let name = args.planner.name();
+    let Some(variant) = args.planner.variant() else {
+        bail!("--planner {name}: not yet available (baselines issue)");
+    };
+    let Some(checkpoint) = args.checkpoint.as_deref() else {
+        bail!("--planner {name} needs --checkpoint, a folder written by `pomnetf train`");
+    };
+    let meta = pomnetf_field::checkpoint::read_meta(checkpoint)?;
+    if meta.variant != variant {
+        bail!(
+            "--planner {name}: the checkpoint {} holds a `{}` field (field.toml variant); use \
+             --planner {} or another checkpoint",
+            checkpoint.display(),
+            variant_name(meta.variant),
+            variant_name(meta.variant)
+        );
+    }
+    let scene = load_scene(&args.scene)?;
+    if scene.digest() != meta.scene_digest {
+        bail!(
+            "{}: trained on scene `{}`, which differs from the scene given (`{}`)",
+            checkpoint.display(),
+            meta.scene,
+            scene.name
+        );
+    }
+    let object = load_object(&args.object, args.collision)?;
+    let start = parse_pose(&args.start).context("--start")?;
+    let goal = parse_pose(&args.goal).context("--goal")?;
+    let cfg = read_config(args.config.as_deref())?;
+    let robot = Robot::panda();
+    let grasps =
+        sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), args.grasp_seed);
+    let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal)?
+        .with_limits(Limits { time_s: args.time_limit })?;
+    let evaluator = FieldEvaluator::load(checkpoint)?;
+    let field = evaluator.bind(object.cloud())?;
+    let planner = FieldPlanner::new(name, field, cfg)?;
+    let outcome = planner.plan(&problem)?;
+    let mut summary = json!({
+        "planner": name,
+        "checkpoint": checkpoint.display().to_string(),
+        "scene": scene.name,
+        "object": object.name,
+        "object_seen_in_training": meta.objects.contains(&object.name),
+        "start": problem.start(),
+        "goal": problem.goal(),
+        "grasps": grasps.len(),
+        "solved": outcome.is_solved(),
+        "stats": outcome.stats(),
+    });
+    match &outcome {
+        PlanOutcome::Solved(plan) => {
+            let text = serde_json::to_string_pretty(plan).expect("plans serialize");
+            std::fs::write(&args.out, text).with_context(|| format!("{}", args.out.display()))?;
+            summary["out"] = json!(args.out.display().to_string());
+            summary["segments"] = json!(plan.segments.len());
+            summary["regrasp_poses"] =
+                json!(plan.regrasps.iter().map(|r| r.pose).collect::<Vec<_>>());
+            summary["waypoints"] =
+                json!(plan.segments.iter().map(|s| s.joint_path.len()).sum::<usize>());
+        }
+        PlanOutcome::Failed(failure) => {
+            summary["out"] = Value::Null;
+            summary["reason"] = json!(failure.reason);
+        }
+    }
+    Ok(summary)
+}
+
+fn variant_name(variant: Variant) -> String {
+    serde_json::to_value(variant)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_else(|| format!("{variant:?}"))
+}
+
+/// The planner settings of `--config`, or the defaults.
+fn read_config(path: Option<&Path>) -> anyhow::Result<FieldPlannerConfig> {
+    let Some(path) = path else { return Ok(FieldPlannerConfig::default()) };
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+    toml::from_str(&text).with_context(|| format!("{}: not a planner config", path.display()))
+}

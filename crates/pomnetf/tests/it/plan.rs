@@ -1,0 +1,104 @@
+//! `pomnetf plan`.
+
+use super::{check_error, ok_json, tiny_field};
+
+#[test]
+fn plan_with_a_tiny_field_writes_the_plan_or_says_why_not() {
+    let dir = tempfile::tempdir().unwrap();
+    let field = tiny_field(dir.path());
+    let out = dir.path().join("plan.json");
+    let out_arg = out.to_str().unwrap();
+    let base = [
+        "plan",
+        "--scene",
+        "tabletop",
+        "--object",
+        "004_sugar_box",
+        "--checkpoint",
+        &field,
+        "--out",
+        out_arg,
+    ];
+    let query = ["--start", "0.35,0.18,0.1,0,0,0", "--goal", "0.65,0.18,0.1,0,0,1.0"];
+    let summary = ok_json(&[&base[..], &query[..]].concat());
+    assert_eq!(summary["planner"], "pom-netf");
+    assert_eq!(summary["object_seen_in_training"], true);
+    assert!(summary["stats"]["timings"]["total_s"].as_f64().unwrap() > 0.0);
+    // Ten training steps make a field of unknown shape: either outcome is a clean record.
+    if summary["solved"] == true {
+        let plan: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert_eq!(plan["schema"], 1);
+        assert_eq!(plan["start"], serde_json::json!([0.35, 0.18, 0.1, 0.0, 0.0, 0.0]));
+        assert_eq!(summary["segments"], plan["segments"].as_array().unwrap().len());
+        assert!(plan["stats"]["validation"].is_object());
+    } else {
+        assert!(summary["reason"]["kind"].is_string(), "{summary}");
+        assert!(!out.exists(), "no plan, no file");
+    }
+    // Broken input: clear errors.
+    check_error(
+        &[&base[..], &["--start", "0.5,0,0.15,0,0,0", "--goal", "0.65,0.18,0.1,0,0,0"]].concat(),
+        &["the start pose", "collides"],
+    );
+    check_error(
+        &[&base[..], &["--start", "0.35,0.18,0.1,0,0,0", "--goal", "0.9,0.18,0.1,0,0,0"]].concat(),
+        &["the goal pose", "outside the workspace"],
+    );
+    check_error(
+        &[&base[..], &["--start", "0.35,0.18,NaN,0,0,0", "--goal", "0.65,0.18,0.1,0,0,0"]].concat(),
+        &["--start", "NaN"],
+    );
+    check_error(
+        &[&base[..], &query[..], &["--planner", "ntfields"]].concat(),
+        &["--planner ntfields", "`pom-netf` field", "variant"],
+    );
+    let mut cabinet = [&base[..], &query[..]].concat();
+    cabinet[2] = "cabinet";
+    check_error(&cabinet, &["trained on scene `tabletop`"]);
+    let bad = super::write(dir.path(), "planner.toml", "[omanip]\nmax_dept = 1\n");
+    check_error(
+        &[&base[..], &query[..], &["--config", &bad]].concat(),
+        &["planner.toml", "max_dept"],
+    );
+}
+
+#[test]
+fn baselines_are_not_yet_available() {
+    for planner in ["rrt-connect", "jist"] {
+        check_error(
+            &[
+                "plan",
+                "--scene",
+                "tabletop",
+                "--object",
+                "004_sugar_box",
+                "--start",
+                "0.35,0.18,0.1,0,0,0",
+                "--goal",
+                "0.65,0.18,0.1,0,0,0",
+                "--planner",
+                planner,
+                "--out",
+                "plan.json",
+            ],
+            &[planner, "not yet available (baselines issue)"],
+        );
+    }
+    check_error(
+        &[
+            "plan",
+            "--scene",
+            "tabletop",
+            "--object",
+            "004_sugar_box",
+            "--start",
+            "0.35,0.18,0.1,0,0,0",
+            "--goal",
+            "0.65,0.18,0.1,0,0,0",
+            "--out",
+            "plan.json",
+        ],
+        &["needs --checkpoint"],
+    );
+}
