@@ -55,3 +55,6 @@ pub fn random_queries(
     }
     res
 }
+
+#[cfg(test)]
+mod tests;

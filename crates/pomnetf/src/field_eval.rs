@@ -9,9 +9,10 @@ use anyhow::Context;
 use pomnetf_bench::cases::random_queries;
 use pomnetf_field::checkpoint;
 use pomnetf_field::eval::FieldEvaluator;
-use pomnetf_geometry::{AlwaysReachable, Object, Real, Scene};
+use pomnetf_geometry::{AlwaysReachable, Object, Reachability, Real, Scene};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
+use pomnetf_kinematics::reach::{ReachConfig, ReachMap};
 use pomnetf_plan::{
     FieldPlanner, FieldPlannerConfig, FlowConfig, ObjectPathFailure, PlanOutcome, Planner, Problem,
     ValidationConfig, check_object_path,
@@ -46,9 +47,13 @@ pub(crate) struct EvalArgs {
     #[arg(long)]
     stop: Option<Real>,
     /// Also run the full planner (flow, OManip with the Panda and regrasps, smoothing, the
-    /// shared plan validator) on each query.
+    /// shared plan validator) on each query; the queries' poses are then also reachable (the
+    /// Panda's reachability map of the scene, cached in `--cache`).
     #[arg(long)]
     arm: bool,
+    /// Folder of the reachability-map cache.
+    #[arg(long, default_value = "target/pomnetf/cache")]
+    cache: PathBuf,
 }
 
 fn median(mut v: Vec<Real>) -> Option<Real> {
@@ -93,18 +98,23 @@ pub(crate) fn run_eval(args: &EvalArgs) -> anyhow::Result<Value> {
     }
     let check_cfg = ValidationConfig::default();
     let metric = evaluator.metric();
-    let queries = random_queries(
-        &scene,
-        &objects,
-        &AlwaysReachable,
-        args.queries,
-        args.seed,
-        args.min_separation,
-    );
+    let robot = Robot::panda();
+    let reach = if args.arm {
+        let (map, _) =
+            ReachMap::load_or_build(&robot, &scene, &ReachConfig::default(), &args.cache, true)?;
+        Some(map)
+    } else {
+        None
+    };
+    let reach_ref: &dyn Reachability = match &reach {
+        Some(map) => map,
+        None => &AlwaysReachable,
+    };
+    let queries =
+        random_queries(&scene, &objects, reach_ref, args.queries, args.seed, args.min_separation);
     let (mut solved, mut straight_ok, mut met) = (0usize, 0usize, 0usize);
     let (mut ratios, mut lengths, mut millis) = (Vec::new(), Vec::new(), Vec::new());
     let mut kinds = std::collections::BTreeMap::<String, usize>::new();
-    let robot = Robot::panda();
     let grasps: Vec<_> = if args.arm {
         objects
             .iter()
@@ -172,7 +182,8 @@ pub(crate) fn run_eval(args: &EvalArgs) -> anyhow::Result<Value> {
         };
         *kinds.entry(kind).or_default() += 1;
         if args.arm {
-            let problem = Problem::new(&scene, &objects[k], &robot, &grasps[k], start, goal)?;
+            let problem = Problem::new(&scene, &objects[k], &robot, &grasps[k], start, goal)?
+                .with_reachability(reach_ref);
             let planner = FieldPlanner::new("pom-netf", &fields[k], planner_cfg.clone())?;
             let t0 = Instant::now();
             let outcome = planner.plan(&problem)?;
@@ -198,6 +209,7 @@ pub(crate) fn run_eval(args: &EvalArgs) -> anyhow::Result<Value> {
         "scene": scene.name,
         "objects": names,
         "queries": n,
+        "reachable_queries": args.arm,
         "success_rate_percent": pct(solved),
         "flow_met_percent": pct(met),
         "straight_line_success_percent": pct(straight_ok),

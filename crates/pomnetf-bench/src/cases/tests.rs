@@ -1,0 +1,24 @@
+use super::*;
+use pomnetf_geometry::AlwaysReachable;
+use pomnetf_geometry::distance::signed_distance;
+
+#[test]
+fn queries_are_valid_separated_and_seeded() {
+    let scene = Scene::builtin("tabletop").unwrap();
+    let objects =
+        vec![Object::builtin("004_sugar_box").unwrap(), Object::builtin("025_mug").unwrap()];
+    let a = random_queries(&scene, &objects, &AlwaysReachable, 12, 3, 0.2);
+    assert_eq!(a.len(), 12);
+    for q in &a {
+        let object = &objects[q.object];
+        for p in [q.start, q.goal] {
+            assert!(scene.in_workspace(&p), "{p:?}");
+            assert!(signed_distance(&scene, object, &p.to_isometry()) > 0.0, "{p:?} collides");
+        }
+        assert!(q.start.translation_distance(&q.goal) >= 0.2);
+    }
+    assert_eq!(a.iter().map(|q| q.object).collect::<Vec<_>>(), [0, 1].repeat(6));
+    assert_eq!(a, random_queries(&scene, &objects, &AlwaysReachable, 12, 3, 0.2));
+    assert_ne!(a, random_queries(&scene, &objects, &AlwaysReachable, 12, 4, 0.2));
+    assert!(random_queries(&scene, &[], &AlwaysReachable, 12, 3, 0.2).is_empty());
+}
