@@ -124,6 +124,12 @@ pub(crate) fn run_eval(args: &EvalArgs) -> anyhow::Result<Value> {
         Vec::new()
     };
     let planner_cfg = FieldPlannerConfig { flow: flow_cfg, ..FieldPlannerConfig::default() };
+    // The planner is named after the checkpoint's variant (pom-netf, ntfields, p-ntfields).
+    let name = serde_json::to_value(meta.variant)?.as_str().unwrap_or("field").to_string();
+    let planners = fields
+        .iter()
+        .map(|f| FieldPlanner::new(&name, f, planner_cfg.clone()).map_err(anyhow::Error::from))
+        .collect::<anyhow::Result<Vec<_>>>()?;
     let (mut arm_solved, mut arm_regrasp, mut arm_ms) = (0usize, 0usize, Vec::new());
     let mut arm_reasons = std::collections::BTreeMap::<String, usize>::new();
     let mut failures = Vec::new();
@@ -184,9 +190,8 @@ pub(crate) fn run_eval(args: &EvalArgs) -> anyhow::Result<Value> {
         if args.arm {
             let problem = Problem::new(&scene, &objects[k], &robot, &grasps[k], start, goal)?
                 .with_reachability(reach_ref);
-            let planner = FieldPlanner::new("pom-netf", &fields[k], planner_cfg.clone())?;
             let t0 = Instant::now();
-            let outcome = planner.plan(&problem)?;
+            let outcome = planners[k].plan(&problem)?;
             arm_ms.push(t0.elapsed().as_secs_f64() * 1e3);
             let reason = match &outcome {
                 PlanOutcome::Solved(plan) => {

@@ -8,7 +8,6 @@
 
 use std::path::Path;
 
-use anyhow::{Context, bail};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -17,22 +16,13 @@ use pomnetf_geometry::Object;
 use pomnetf_geometry::math::{Isometry3, Point3, Real, Vector3};
 use pomnetf_kinematics::grasp::{Grasp, Gripper};
 
-/// Picture size in pixels, and its parts, as in `render scene`.
-const WIDTH: u32 = 1800;
-const HEIGHT: u32 = 650;
-const TITLE_H: u32 = 40;
-const LEGEND_W: u32 = 250;
-const PANEL_TITLE_H: u32 = 26;
-const MARGIN: u32 = 10;
-const MARGIN_RIGHT: u32 = 24;
-const X_LABEL_AREA: u32 = 44;
-const Y_LABEL_AREA: u32 = 64;
+use crate::render::{
+    Drawing, FONT, LEGEND_W, Layout, MARGIN, P2, PANEL_TITLE_H, TITLE_H, View, WIDTH, darker,
+    view_chart, write_picture,
+};
 
 /// How far the views reach beyond the object and the hands, meters.
 const VIEW_MARGIN: Real = 0.01;
-
-/// The family `render::register_fonts` registers DejaVu Sans under.
-const FONT: &str = "sans-serif";
 
 const OBJECT_COLOR: RGBColor = RGBColor(150, 160, 178);
 /// Viridis, low to high.
@@ -53,95 +43,8 @@ pub(crate) fn render_grasps(
     n_found: usize,
     out: &Path,
 ) -> anyhow::Result<()> {
-    let extension = out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-    if !matches!(extension.as_deref(), Some("png" | "svg")) {
-        bail!("cannot draw {}: unknown picture format (use .png or .svg)", out.display());
-    }
-    crate::render::register_fonts().with_context(|| format!("cannot draw {}", out.display()))?;
-    let picture = Picture::new(object, gripper, grasps, n_found);
-    let failed = || format!("cannot draw {}", out.display());
-    if extension.as_deref() == Some("svg") {
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
-            picture.draw(&root).with_context(failed)?;
-            root.present().with_context(failed)?;
-        }
-        std::fs::write(out, svg).with_context(|| format!("cannot write {}", out.display()))?;
-    } else {
-        // Draw into memory first, so that a failed drawing leaves no half-drawn file behind.
-        let mut pixels = vec![255u8; WIDTH as usize * HEIGHT as usize * 3];
-        {
-            let root = BitMapBackend::with_buffer(&mut pixels, (WIDTH, HEIGHT)).into_drawing_area();
-            picture.draw(&root).with_context(failed)?;
-            root.present().with_context(failed)?;
-        }
-        let mut file = BitMapBackend::new(out, (WIDTH, HEIGHT));
-        file.blit_bitmap((0, 0), (WIDTH, HEIGHT), &pixels).with_context(failed)?;
-        file.present().with_context(|| format!("cannot write {}", out.display()))?;
-    }
-    Ok(())
-}
-
-/// A point of a view: (horizontal, vertical), meters.
-type P2 = (Real, Real);
-
-/// The three orthographic views, as in `render scene`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum View {
-    /// x right, y up, looking down -z.
-    Top,
-    /// x right, z up, looking along +y.
-    Front,
-    /// -y right (y grows to the left), z up, looking along +x.
-    Side,
-}
-
-impl View {
-    const ALL: [View; 3] = [View::Top, View::Front, View::Side];
-
-    fn project(self, p: &Point3<Real>) -> P2 {
-        match self {
-            View::Top => (p.x, p.y),
-            View::Front => (p.x, p.z),
-            View::Side => (-p.y, p.z),
-        }
-    }
-
-    /// Unit vector from the scene toward the viewer.
-    fn toward_viewer(self) -> Vector3<Real> {
-        match self {
-            View::Top => Vector3::z(),
-            View::Front => -Vector3::y(),
-            View::Side => -Vector3::x(),
-        }
-    }
-
-    /// The range of the view's coordinates over a box.
-    fn rect(self, lo: &Point3<Real>, hi: &Point3<Real>) -> (P2, P2) {
-        let (a, b) = (self.project(lo), self.project(hi));
-        ((a.0.min(b.0), a.1.min(b.1)), (a.0.max(b.0), a.1.max(b.1)))
-    }
-
-    fn title(self) -> &'static str {
-        match self {
-            View::Top => "top view (x-y), looking down -z",
-            View::Front => "front view (x-z), looking along +y",
-            View::Side => "side view (y-z), looking along +x",
-        }
-    }
-
-    fn axis_names(self) -> (&'static str, &'static str) {
-        match self {
-            View::Top => ("x [m]", "y [m]"),
-            View::Front => ("x [m]", "z [m]"),
-            View::Side => ("y [m]  (+y to the left)", "z [m]"),
-        }
-    }
-
-    fn horizontal_label(self, h: Real) -> Real {
-        if self == View::Side { -h } else { h }
-    }
+    crate::render::check_picture_path(out)?;
+    write_picture(&Picture::new(object, gripper, grasps, n_found), out)
 }
 
 /// One grasp ready to draw: its boxes' corners (palm, fingers), contacts and color.
@@ -191,7 +94,9 @@ impl<'a> Picture<'a> {
         let margin = Vector3::repeat(VIEW_MARGIN);
         Picture { object, grasps: drawn, score_range, n_found, lo: lo - margin, hi: hi + margin }
     }
+}
 
+impl Drawing for Picture<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
     where
         DB::ErrorType: 'static,
@@ -208,84 +113,29 @@ impl<'a> Picture<'a> {
             .pos(Pos::new(HPos::Center, VPos::Center));
         title_area.draw_text(&title, &title_style, (WIDTH as i32 / 2, TITLE_H as i32 / 2))?;
         let (views_area, legend_area) = body.split_horizontally(WIDTH - LEGEND_W);
-        let (widths, scale) = self.layout();
+        let layout = Layout::new(&self.lo, &self.hi);
+        let widths = layout.widths;
         let breaks = [widths[0] as i32, (widths[0] + widths[1]) as i32];
         let panels = views_area.split_by_breakpoints(breaks, [] as [i32; 0]);
         for (panel, view) in panels.iter().zip(View::ALL) {
-            self.draw_view(panel, view, scale)?;
+            self.draw_view(panel, view, &layout)?;
         }
-        self.draw_legend(&legend_area, scale)?;
+        self.draw_legend(&legend_area, layout.scale)?;
         Ok(())
     }
+}
 
-    /// Widths of the three panels and the common scale, pixels per meter (as `render scene`).
-    fn layout(&self) -> ([u32; 3], Real) {
-        let total_w = WIDTH - LEGEND_W;
-        let extra_w = MARGIN + MARGIN_RIGHT + Y_LABEL_AREA;
-        let plot_h = HEIGHT - TITLE_H - PANEL_TITLE_H - 2 * MARGIN - X_LABEL_AREA;
-        let rects = View::ALL.map(|view| view.rect(&self.lo, &self.hi));
-        let widths_m = rects.map(|(a, b)| (b.0 - a.0).max(1e-3));
-        let max_h_m = rects.iter().map(|(a, b)| (b.1 - a.1).max(1e-3)).fold(0.0, Real::max);
-        let sum_w_m: Real = widths_m.iter().sum();
-        let scale = (f64::from(total_w - 3 * extra_w) / sum_w_m).min(f64::from(plot_h) / max_h_m);
-        let mut widths = widths_m.map(|m| extra_w + (m * scale).ceil() as u32);
-        let left = total_w.saturating_sub(widths.iter().sum());
-        for w in &mut widths[..2] {
-            *w += left / 3;
-        }
-        widths[2] = total_w.saturating_sub(widths[0] + widths[1]);
-        (widths, scale)
-    }
-
+impl Picture<'_> {
     fn draw_view<DB: DrawingBackend>(
         &self,
         panel: &DrawingArea<DB, Shift>,
         view: View,
-        scale: Real,
+        layout: &Layout,
     ) -> anyhow::Result<()>
     where
         DB::ErrorType: 'static,
     {
-        let (title_area, chart_area) = panel.split_vertically(PANEL_TITLE_H);
-        let (panel_w, _) = title_area.dim_in_pixel();
-        let style =
-            TextStyle::from((FONT, 16).into_font()).pos(Pos::new(HPos::Center, VPos::Center));
-        let center_x =
-            (MARGIN + Y_LABEL_AREA + panel_w.saturating_sub(MARGIN + Y_LABEL_AREA) / 2) as i32;
-        title_area.draw_text(view.title(), &style, (center_x, PANEL_TITLE_H as i32 / 2))?;
-
-        // Ranges that give exactly `scale` px per meter on both axes, centered on the boxes.
-        let (w, h) = chart_area.dim_in_pixel();
-        let plot_w = w.saturating_sub(MARGIN + MARGIN_RIGHT + Y_LABEL_AREA).max(1);
-        let plot_h = h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(1);
-        let (a, b) = view.rect(&self.lo, &self.hi);
-        let (cx, cy) = ((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0);
-        let (half_w, half_h) = (f64::from(plot_w) / scale / 2.0, f64::from(plot_h) / scale / 2.0);
-        let mut chart = ChartBuilder::on(&chart_area)
-            .margin_top(MARGIN)
-            .margin_bottom(MARGIN)
-            .margin_left(MARGIN)
-            .margin_right(MARGIN_RIGHT)
-            .x_label_area_size(X_LABEL_AREA)
-            .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(cx - half_w..cx + half_w, cy - half_h..cy + half_h)?;
-        let h_label = |v: &Real| meters(view.horizontal_label(*v));
-        let v_label = |v: &Real| meters(*v);
-        let (h_name, v_name) = view.axis_names();
-        chart
-            .configure_mesh()
-            .x_desc(h_name)
-            .y_desc(v_name)
-            .x_labels((plot_w / 70).clamp(3, 15) as usize)
-            .y_labels((plot_h / 50).clamp(3, 15) as usize)
-            .x_label_formatter(&h_label)
-            .y_label_formatter(&v_label)
-            .label_style((FONT, 13))
-            .axis_desc_style((FONT, 15))
-            .bold_line_style(BLACK.mix(0.08))
-            .light_line_style(TRANSPARENT)
-            .draw()?;
-        let area = chart.plotting_area();
+        let (area, _) = view_chart(panel, view, layout, &self.lo, &self.hi, view.title())?;
 
         // The surface, back to front, shaded by how squarely each triangle faces the viewer.
         let surface = self.object.surface();
@@ -425,17 +275,6 @@ fn score_color(t: Real) -> RGBColor {
     let (a, b) = (SCORE_STOPS[i], SCORE_STOPS[i + 1]);
     let mix = |x: u8, y: u8| (f64::from(x) * (1.0 - f) + f64::from(y) * f).round() as u8;
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
-}
-
-fn darker(color: RGBColor) -> RGBColor {
-    let f = |c: u8| (f64::from(c) * 0.6) as u8;
-    RGBColor(f(color.0), f(color.1), f(color.2))
-}
-
-/// A tick label in meters; never "-0.00".
-fn meters(v: Real) -> String {
-    let v = if v.abs() < 0.005 { 0.0 } else { v };
-    format!("{v:.2}")
 }
 
 #[cfg(test)]

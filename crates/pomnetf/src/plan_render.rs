@@ -28,8 +28,7 @@ use pomnetf_plan::{PLAN_SCHEMA, Plan, PlanOutcome};
 use serde_json::{Value, json};
 
 use crate::render::{
-    self, Drawing, FONT, Layout, MARGIN, OBSTACLE_COLOR, Outline, Owner, P2, PANEL_TITLE_H, Piece,
-    SUPPORT_COLOR, Swatch, View, WORKSPACE_COLOR,
+    self, Drawing, FONT, Layout, MARGIN, Outline, Owner, P2, PANEL_TITLE_H, Piece, Swatch, View,
 };
 use crate::{Collision, load_object, load_scene};
 
@@ -388,12 +387,7 @@ impl<'a> PlanPicture<'a> {
         const TEXT_X: i32 = 44;
         let (_, h) = area.dim_in_pixel();
         let text = TextStyle::from((FONT, 14).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
-        let mut rows = vec![
-            (Swatch::Fill(OBSTACLE_COLOR), format!("obstacles ({})", self.scene.obstacles().len())),
-            (Swatch::Line(SUPPORT_COLOR), "support surfaces".to_string()),
-            (Swatch::Dashed(WORKSPACE_COLOR), "workspace (origin bounds)".to_string()),
-            (Swatch::Base, "robot base".to_string()),
-        ];
+        let mut rows = render::scene_legend_rows(self.scene);
         let first_y = PANEL_TITLE_H as i32 + MARGIN as i32 + ROW / 2;
         let max_rows = ((h as i32 - 2 * ROW - first_y) / ROW).max(0) as usize;
         let tail_rows = 4;

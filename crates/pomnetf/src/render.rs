@@ -212,6 +212,15 @@ impl View {
         }
     }
 
+    /// Unit vector from the scene toward the viewer.
+    pub(crate) fn toward_viewer(self) -> Vector3<Real> {
+        match self {
+            View::Top => Vector3::z(),
+            View::Front => -Vector3::y(),
+            View::Side => -Vector3::x(),
+        }
+    }
+
     /// Distance along the viewing direction: larger is farther from the viewer.
     pub(crate) fn depth(self, p: &Point3<Real>) -> Real {
         match self {
@@ -344,12 +353,7 @@ impl<'a> Picture<'a> {
         const TEXT_X: i32 = 44;
         let (_, h) = area.dim_in_pixel();
         let text = TextStyle::from((FONT, 14).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
-        let mut rows = vec![
-            (Swatch::Fill(OBSTACLE_COLOR), format!("obstacles ({})", self.scene.obstacles().len())),
-            (Swatch::Line(SUPPORT_COLOR), "support surfaces".to_string()),
-            (Swatch::Dashed(WORKSPACE_COLOR), "workspace (origin bounds)".to_string()),
-            (Swatch::Base, "robot base".to_string()),
-        ];
+        let mut rows = scene_legend_rows(self.scene);
         // Rows that fit above the scale note at the bottom.
         let first_y = PANEL_TITLE_H as i32 + MARGIN as i32 + ROW / 2;
         let max_rows = ((h as i32 - 2 * ROW - first_y) / ROW).max(0) as usize;
@@ -645,6 +649,16 @@ impl Layout {
         widths[2] = total_w.saturating_sub(widths[0] + widths[1]);
         Layout { widths, scale }
     }
+}
+
+/// The legend rows of a scene's backdrop: obstacles, supports, workspace bounds, robot base.
+pub(crate) fn scene_legend_rows(scene: &Scene) -> Vec<(Swatch, String)> {
+    vec![
+        (Swatch::Fill(OBSTACLE_COLOR), format!("obstacles ({})", scene.obstacles().len())),
+        (Swatch::Line(SUPPORT_COLOR), "support surfaces".to_string()),
+        (Swatch::Dashed(WORKSPACE_COLOR), "workspace (origin bounds)".to_string()),
+        (Swatch::Base, "robot base".to_string()),
+    ]
 }
 
 /// What a legend row shows left of its text.
