@@ -33,7 +33,8 @@ fn field_dir(scene: &Scene, objects: &[Object]) -> PathBuf {
     let data =
         DatasetConfig { tuples_per_object: 10_000, seed: 0, sampler: PairSamplerConfig::default() };
     let train = TrainConfig { steps: 1500, max_seconds: 120.0, ..TrainConfig::default() };
-    trained_field(scene, objects, &data, &train, &dir, true).expect("the bench field trains");
+    trained_field(scene, objects, &AlwaysReachable, &data, &train, &dir, true)
+        .expect("the bench field trains");
     dir
 }
 

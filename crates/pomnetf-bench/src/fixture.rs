@@ -6,13 +6,14 @@ use anyhow::Context;
 use pomnetf_field::checkpoint;
 use pomnetf_field::train::{TrainConfig, TrainReport, train};
 use pomnetf_geometry::dataset::{self, Dataset, DatasetConfig};
-use pomnetf_geometry::{AlwaysReachable, Object, Scene};
+use pomnetf_geometry::{Object, Reachability, Scene};
 
-/// The dataset at `path` when it was made from these inputs, else a new one written there.
-/// Returns it and whether it was reused.
+/// The dataset at `path` when it was made from these inputs (scene, objects, reachability,
+/// settings), else a new one written there. Returns it and whether it was reused.
 pub fn dataset_for(
     scene: &Scene,
     objects: &[Object],
+    reach: &dyn Reachability,
     cfg: &DatasetConfig,
     path: &Path,
     progress: bool,
@@ -24,11 +25,15 @@ pub fn dataset_for(
                 .iter()
                 .zip(objects)
                 .all(|(e, o)| e.name == o.name && e.digest == o.digest());
-        if h.scene_digest == scene.digest() && same_objects && h.config == *cfg {
+        if h.scene_digest == scene.digest()
+            && same_objects
+            && h.config == *cfg
+            && h.reachability == reach.identity()
+        {
             return Ok((data, true));
         }
     }
-    let data = dataset::generate(scene, objects, &AlwaysReachable, cfg, progress);
+    let data = dataset::generate(scene, objects, reach, cfg, progress);
     dataset::write(path, &data)?;
     Ok((data, false))
 }
@@ -43,16 +48,19 @@ pub struct TrainedField {
 }
 
 /// The field trained on `scene` and `objects` with these settings in `dir`: the checkpoint
-/// there when it was trained from the same scene, objects and settings (and finished), else
-/// trained now (its dataset cached beside it as `data.safetensors`).
+/// there when it was trained from the same scene, objects, reachability and settings (and
+/// finished), else trained now, resuming an unfinished training of the same field (its dataset
+/// cached beside it as `data.safetensors`).
 pub fn trained_field(
     scene: &Scene,
     objects: &[Object],
+    reach: &dyn Reachability,
     data_cfg: &DatasetConfig,
     train_cfg: &TrainConfig,
     dir: &Path,
     progress: bool,
 ) -> anyhow::Result<TrainedField> {
+    let mut resume = false;
     if let Ok(meta) = checkpoint::read_meta(dir) {
         let names: Vec<&str> = objects.iter().map(|o| o.name.as_str()).collect();
         let same = meta.scene_digest == scene.digest()
@@ -60,14 +68,17 @@ pub fn trained_field(
             && meta.train == *train_cfg;
         let finished = meta.step >= train_cfg.steps || meta.train_seconds >= train_cfg.max_seconds;
         let data_same =
-            dataset_for_matches(scene, objects, data_cfg, &dir.join("data.safetensors"));
+            dataset_for_matches(scene, objects, reach, data_cfg, &dir.join("data.safetensors"));
         if same && finished && data_same {
             return Ok(TrainedField { dir: dir.to_path_buf(), report: None });
         }
+        // An interrupted training of the same field goes on from its last checkpoint.
+        resume = same && data_same;
     }
     std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
-    let (data, _) = dataset_for(scene, objects, data_cfg, &dir.join("data.safetensors"), progress)?;
-    let report = train(scene, &data, train_cfg, dir, false, progress)?;
+    let (data, _) =
+        dataset_for(scene, objects, reach, data_cfg, &dir.join("data.safetensors"), progress)?;
+    let report = train(scene, &data, train_cfg, dir, resume, progress)?;
     Ok(TrainedField { dir: dir.to_path_buf(), report: Some(report) })
 }
 
@@ -75,6 +86,7 @@ pub fn trained_field(
 fn dataset_for_matches(
     scene: &Scene,
     objects: &[Object],
+    reach: &dyn Reachability,
     cfg: &DatasetConfig,
     path: &Path,
 ) -> bool {
@@ -84,6 +96,7 @@ fn dataset_for_matches(
     let h = &data.header;
     h.scene_digest == scene.digest()
         && h.config == *cfg
+        && h.reachability == reach.identity()
         && h.objects.len() == objects.len()
         && h.objects.iter().zip(objects).all(|(e, o)| e.name == o.name && e.digest == o.digest())
 }

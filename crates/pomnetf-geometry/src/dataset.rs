@@ -27,6 +27,10 @@ use crate::speed::{SpeedSample, speed_batch};
 /// The metadata key holding the JSON header.
 pub const HEADER_KEY: &str = "pomnetf_dataset";
 
+fn always_reachable() -> String {
+    crate::reach::ALWAYS_REACHABLE.to_string()
+}
+
 /// Tuples drawn per parallel chunk (and per RNG stream).
 const CHUNK: usize = 512;
 
@@ -56,6 +60,10 @@ pub struct DatasetHeader {
     pub scene_digest: String,
     /// Objects in index order.
     pub objects: Vec<ObjectEntry>,
+    /// The reachability IK_r of S* ([`Reachability::identity`]; `always` in files written
+    /// before it was recorded).
+    #[serde(default = "always_reachable")]
+    pub reachability: String,
     /// S* constants used: d_min, d_max (meters), s_const.
     pub d_min: Real,
     /// See `d_min`.
@@ -181,6 +189,7 @@ pub fn generate(
                     digest: o.digest(),
                 })
                 .collect(),
+            reachability: reach.identity(),
             d_min: scene.speed.d_min,
             d_max: scene.speed.d_max,
             s_const: scene.speed.s_const,

@@ -24,7 +24,7 @@ pub use field::{ConstantSpeedField, TimeField, TimeSample};
 pub use math::Real;
 pub use object::{CollisionModel, Object, Split};
 pub use pose::{POSE_DIM, Pose, PoseMetric};
-pub use reach::{AlwaysReachable, Reachability};
+pub use reach::{ALWAYS_REACHABLE, AlwaysReachable, Reachability};
 pub use scene::{Obstacle, ObstacleKind, Scene, SpeedConstants, Support};
 pub use shape::Primitive;
 pub use speed::SpeedSample;

@@ -10,6 +10,10 @@ pub trait Reachability: Sync {
     /// IK_r of each pose into `out` (same length).
     fn reachability_batch(&self, poses: &[Pose], out: &mut [Real]);
 
+    /// A short text naming this map and everything its values depend on (robot, scene,
+    /// settings). Datasets record it, so a cached dataset made with another map is rebuilt.
+    fn identity(&self) -> String;
+
     /// IK_r of one pose.
     fn reachability(&self, pose: &Pose) -> Real {
         let mut out = [0.0];
@@ -27,4 +31,12 @@ impl Reachability for AlwaysReachable {
         assert_eq!(poses.len(), out.len(), "one output per pose");
         out.fill(1.0);
     }
+
+    fn identity(&self) -> String {
+        ALWAYS_REACHABLE.to_string()
+    }
 }
+
+/// [`AlwaysReachable::identity`]; also what datasets written before reachability was recorded
+/// were made with.
+pub const ALWAYS_REACHABLE: &str = "always";

@@ -374,6 +374,20 @@ impl Reachability for ReachMap {
             *r = self.value_at(&Point3::new(pose.x, pose.y, pose.z));
         }
     }
+
+    fn identity(&self) -> String {
+        let k = &self.key;
+        format!(
+            "reach-map robot={} {} scene={} {} resolution={} settings={} lookup={:?}",
+            k.robot,
+            k.robot_digest,
+            k.scene,
+            k.scene_digest,
+            k.resolution,
+            k.config_digest,
+            self.lookup
+        )
+    }
 }
 
 /// The tool orientations (`world_from_tool` rotations) of the approach directions: the tool's

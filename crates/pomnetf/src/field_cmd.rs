@@ -7,7 +7,7 @@ use pomnetf_field::eval::FieldEvaluator;
 use pomnetf_field::train::{TrainConfig, Variant, train};
 use pomnetf_geometry::dataset::{self, DatasetConfig};
 use pomnetf_geometry::sample::PairSamplerConfig;
-use pomnetf_geometry::{Object, Pose, Scene, TimeField};
+use pomnetf_geometry::{Object, Pose, Reachability, Scene, TimeField};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
@@ -22,10 +22,10 @@ struct TrainFile {
 }
 
 /// The settings of `pomnetf train`.
-#[derive(Debug)]
 pub(crate) struct TrainArgs<'a> {
     pub(crate) scene: &'a Scene,
     pub(crate) objects: &'a [Object],
+    pub(crate) reach: &'a dyn Reachability,
     pub(crate) variant: Option<Variant>,
     pub(crate) config: Option<&'a Path>,
     pub(crate) tuples: Option<usize>,
@@ -66,8 +66,14 @@ pub(crate) fn run_train(args: &TrainArgs<'_>) -> anyhow::Result<Value> {
     }
     std::fs::create_dir_all(args.out).with_context(|| format!("{}", args.out.display()))?;
     let data_path = args.out.join("data.safetensors");
-    let (data, reused) =
-        pomnetf_bench::fixture::dataset_for(args.scene, args.objects, &data_cfg, &data_path, true)?;
+    let (data, reused) = pomnetf_bench::fixture::dataset_for(
+        args.scene,
+        args.objects,
+        args.reach,
+        &data_cfg,
+        &data_path,
+        true,
+    )?;
     let report = train(args.scene, &data, &cfg, args.out, args.resume, true)?;
     let curve = args.out.join("loss.png");
     let title = format!("{} on {}: {:?}", args.scene.name, data.header.objects.len(), cfg.variant);
@@ -79,7 +85,12 @@ pub(crate) fn run_train(args: &TrainArgs<'_>) -> anyhow::Result<Value> {
         "scene": args.scene.name,
         "objects": data.header.objects.iter().map(|o| o.name.clone()).collect::<Vec<_>>(),
         "variant": cfg.variant,
-        "dataset": { "path": data_path.display().to_string(), "tuples": data.len(), "reused": reused },
+        "dataset": {
+            "path": data_path.display().to_string(),
+            "tuples": data.len(),
+            "reused": reused,
+            "reachability": data.header.reachability,
+        },
         "steps": report.steps,
         "train_seconds": report.seconds,
         "steps_per_second": report.steps_per_second,

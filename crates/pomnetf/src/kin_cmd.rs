@@ -57,6 +57,49 @@ pub(crate) struct IkArgs {
     restarts: usize,
 }
 
+/// The reachability IK_r that the speed S* of a dataset uses (Eq. 11).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum ReachChoice {
+    /// The built-in Panda's reachability map of the scene (the paper's IK_r).
+    Panda,
+    /// Every pose in the workspace is reachable (no robot).
+    None,
+}
+
+/// `--reach` and `--reach-cache` of the commands that make datasets.
+#[derive(Debug, Clone, Args)]
+pub(crate) struct DataReachArgs {
+    /// IK_r of the speed S*: the Panda's reachability map of the scene, or none.
+    #[arg(long, value_enum, default_value_t = ReachChoice::Panda)]
+    pub(crate) reach: ReachChoice,
+    /// Folder of the reachability-map cache.
+    #[arg(long, default_value = "target/pomnetf/cache")]
+    pub(crate) reach_cache: PathBuf,
+}
+
+impl DataReachArgs {
+    /// The chosen reachability for `scene` (the map loaded from the cache or built there).
+    pub(crate) fn load(
+        &self,
+        scene: &pomnetf_geometry::Scene,
+    ) -> anyhow::Result<Box<dyn pomnetf_geometry::Reachability>> {
+        Ok(match self.reach {
+            ReachChoice::None => Box::new(pomnetf_geometry::AlwaysReachable),
+            ReachChoice::Panda => {
+                let robot = Robot::panda();
+                let (map, _) = ReachMap::load_or_build(
+                    &robot,
+                    scene,
+                    &ReachConfig::default(),
+                    &self.reach_cache,
+                    true,
+                )?;
+                Box::new(map)
+            }
+        })
+    }
+}
+
 /// `pomnetf reach`.
 #[derive(Debug, Args)]
 pub(crate) struct ReachArgs {

@@ -81,6 +81,8 @@ enum Command {
         /// Collision geometry of mesh objects.
         #[arg(long, value_enum, default_value_t = Collision::Hull)]
         collision: Collision,
+        #[command(flatten)]
+        reach: kin_cmd::DataReachArgs,
     },
     /// Trains a time field (generating its dataset in --out, or reusing it).
     Train {
@@ -111,6 +113,8 @@ enum Command {
         /// Collision geometry of mesh objects.
         #[arg(long, value_enum, default_value_t = Collision::Hull)]
         collision: Collision,
+        #[command(flatten)]
+        reach: kin_cmd::DataReachArgs,
     },
     /// Queries a trained field.
     Field {
@@ -269,8 +273,8 @@ fn run(command: Command) -> anyhow::Result<Value> {
         Command::Speed { scene, object, poses, collision } => {
             speed(&scene, &object, &poses, collision)
         }
-        Command::GenData { scene, objects, tuples, seed, sampler, out, collision } => {
-            gen_data(&scene, &objects, tuples, seed, sampler.as_deref(), &out, collision)
+        Command::GenData { scene, objects, tuples, seed, sampler, out, collision, reach } => {
+            gen_data(&scene, &objects, tuples, seed, sampler.as_deref(), &out, collision, &reach)
         }
         Command::Render {
             command: RenderCommand::Field { checkpoint, object, scene, goal, slice, cells, out },
@@ -302,12 +306,15 @@ fn run(command: Command) -> anyhow::Result<Value> {
             out,
             resume,
             collision,
+            reach,
         } => {
             let scene = load_scene(&scene)?;
             let objects = load_objects(&objects, collision)?;
+            let reach = reach.load(&scene)?;
             field_cmd::run_train(&field_cmd::TrainArgs {
                 scene: &scene,
                 objects: &objects,
+                reach: reach.as_ref(),
                 variant: variant.map(|v| match v {
                     VariantArg::PomNetf => pomnetf_field::train::Variant::PomNetf,
                     VariantArg::Ntfields => pomnetf_field::train::Variant::Ntfields,
@@ -501,6 +508,7 @@ fn load_objects(spec: &str, collision: Collision) -> anyhow::Result<Vec<Object>>
     Ok(res)
 }
 
+#[allow(clippy::too_many_arguments, reason = "one argument per flag of `pomnetf gen-data`")]
 fn gen_data(
     scene: &str,
     objects: &str,
@@ -509,6 +517,7 @@ fn gen_data(
     sampler: Option<&Path>,
     out: &Path,
     collision: Collision,
+    reach: &kin_cmd::DataReachArgs,
 ) -> anyhow::Result<Value> {
     if tuples == 0 {
         bail!("--tuples must be at least 1");
@@ -525,8 +534,9 @@ fn gen_data(
         None => PairSamplerConfig::default(),
     };
     let cfg = DatasetConfig { tuples_per_object: tuples, seed, sampler };
+    let reach = reach.load(&scene)?;
     let started = Instant::now();
-    let data = dataset::generate(&scene, &objects, &AlwaysReachable, &cfg, true);
+    let data = dataset::generate(&scene, &objects, reach.as_ref(), &cfg, true);
     let generate_s = started.elapsed().as_secs_f64();
     dataset::write(out, &data)?;
     Ok(json!({
@@ -534,6 +544,7 @@ fn gen_data(
         "scene": scene.name,
         "objects": objects.iter().map(|o| o.name.clone()).collect::<Vec<_>>(),
         "tuples": data.len(),
+        "reachability": data.header.reachability,
         "valid_start_fraction": data.header.valid_start_fraction,
         "valid_goal_fraction": data.header.valid_goal_fraction,
         "generate_seconds": generate_s,

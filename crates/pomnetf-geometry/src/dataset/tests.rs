@@ -69,3 +69,43 @@ fn same_bytes_whatever_the_thread_count() {
     write(&b, &three).unwrap();
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
 }
+
+/// IK_r = 1 where y >= 0, 0 elsewhere: half the table out of reach.
+struct LeftHalf;
+
+impl crate::Reachability for LeftHalf {
+    fn reachability_batch(&self, poses: &[Pose], out: &mut [Real]) {
+        for (p, r) in poses.iter().zip(out) {
+            *r = if p.y >= 0.0 { 1.0 } else { 0.0 };
+        }
+    }
+
+    fn identity(&self) -> String {
+        "left-half".into()
+    }
+}
+
+#[test]
+fn datasets_record_and_apply_their_reachability() {
+    let scene = Scene::builtin("tabletop").unwrap();
+    let objects = vec![Object::builtin("004_sugar_box").unwrap()];
+    let cfg =
+        DatasetConfig { tuples_per_object: 600, seed: 5, sampler: PairSamplerConfig::default() };
+    let always = generate(&scene, &objects, &AlwaysReachable, &cfg, false);
+    let half = generate(&scene, &objects, &LeftHalf, &cfg, false);
+    assert_eq!(always.header.reachability, crate::ALWAYS_REACHABLE);
+    assert_eq!(half.header.reachability, "left-half");
+    assert_eq!(always.starts, half.starts, "the same pairs, other speeds");
+    for (p, s) in half.starts.iter().zip(&half.at_start) {
+        if p.y < 0.0 {
+            assert_eq!(s.reach, 0.0);
+            assert!(!s.is_valid() && s.speed <= scene.speed.min_speed() + 1e-12);
+        }
+    }
+    assert!(half.header.valid_start_fraction < always.header.valid_start_fraction);
+    // A file written before reachability was recorded reads as `always`.
+    let mut json = serde_json::to_value(&always.header).unwrap();
+    json.as_object_mut().unwrap().remove("reachability");
+    let old: DatasetHeader = serde_json::from_value(json).unwrap();
+    assert_eq!(old.reachability, crate::ALWAYS_REACHABLE);
+}

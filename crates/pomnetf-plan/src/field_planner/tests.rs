@@ -155,6 +155,10 @@ fn failures_are_outcomes_with_reasons() {
     };
     struct Nowhere;
     impl pomnetf_geometry::Reachability for Nowhere {
+        fn identity(&self) -> String {
+            "nowhere".into()
+        }
+
         fn reachability_batch(&self, _: &[Pose], out: &mut [Real]) {
             out.fill(0.0);
         }

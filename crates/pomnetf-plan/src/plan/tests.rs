@@ -50,6 +50,10 @@ fn angles_are_wrapped_and_reachability_is_consulted() {
     assert_eq!(problem.unreachable_end(), None);
     struct Nowhere;
     impl Reachability for Nowhere {
+        fn identity(&self) -> String {
+            "nowhere".into()
+        }
+
         fn reachability_batch(&self, poses: &[Pose], out: &mut [Real]) {
             assert_eq!(poses.len(), out.len());
             out.fill(0.0);

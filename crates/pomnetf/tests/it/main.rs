@@ -10,8 +10,16 @@ mod kinematics;
 mod plan;
 mod plan_render;
 
+/// Runs the program in a scratch folder, so that its default caches (`target/pomnetf/cache`,
+/// relative to the working directory) never land in the source tree.
 fn pomnetf(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pomnetf")).args(args).output().expect("the binary runs")
+    let cwd = std::env::temp_dir().join(format!("pomnetf-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&cwd).expect("a scratch folder");
+    Command::new(env!("CARGO_BIN_EXE_pomnetf"))
+        .current_dir(&cwd)
+        .args(args)
+        .output()
+        .expect("the binary runs")
 }
 
 #[track_caller]
