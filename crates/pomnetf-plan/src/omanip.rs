@@ -77,6 +77,10 @@ pub struct OManipConfig {
     /// Recursion levels of decouple (0: no decouple, one grasp must carry the object all the
     /// way). Default: 2 (at most 3 grasp changes).
     pub max_depth: usize,
+    /// Intermediate poses tried per decouple, in the order of [`decouple_candidates`]: 1 is
+    /// Alg. 1's single in-place rotation at the start; more add the other in-place rotations at
+    /// the start and then at the goal, tried when the earlier ones give no motion. Default: 4.
+    pub decouple_candidates: usize,
     /// Largest translation between IK waypoints along the object path, m. Default: 0.01.
     pub waypoint_translation: Real,
     /// Largest rotation between IK waypoints, rad. Default: 0.05 (about 3 degrees).
@@ -134,6 +138,7 @@ impl Default for OManipConfig {
     fn default() -> OManipConfig {
         OManipConfig {
             max_depth: 2,
+            decouple_candidates: 4,
             waypoint_translation: 0.01,
             waypoint_rotation: 0.05,
             max_joint_step: 0.3,
@@ -164,6 +169,13 @@ impl OManipConfig {
                     reason: "must be positive",
                 });
             }
+        }
+        if self.decouple_candidates == 0 {
+            return Err(Error::InvalidValue {
+                what: "omanip.decouple_candidates".into(),
+                value: 0.0,
+                reason: "must be at least 1",
+            });
         }
         if self.first_waypoint_attempts == 0 {
             return Err(Error::InvalidValue {
@@ -355,30 +367,51 @@ impl Ctx<'_, '_> {
             return Ok(None);
         }
         let (start, goal) = (path[0], *path.last().expect("a path has poses"));
-        let Some(mid) = decouple(&start, &goal) else { return Ok(None) };
         let scene = self.problem.scene();
-        if !scene.in_workspace(&mid)
-            || pomnetf_geometry::distance::signed_distance(
-                scene,
-                self.problem.object(),
-                &mid.to_isometry(),
-            ) <= 0.0
-        {
-            return Ok(None);
+        let candidates = decouple_candidates(&start, &goal);
+        for mid in candidates.into_iter().take(self.cfg.decouple_candidates) {
+            if Instant::now() > self.deadline {
+                self.timed_out = true;
+                return Ok(None);
+            }
+            if !scene.in_workspace(&mid)
+                || pomnetf_geometry::distance::signed_distance(
+                    scene,
+                    self.problem.object(),
+                    &mid.to_isometry(),
+                ) <= 0.0
+            {
+                continue;
+            }
+            if let Some(chain) = self.split_at(&start, &mid, &goal, held, depth)? {
+                return Ok(Some(chain));
+            }
         }
+        Ok(None)
+    }
+
+    /// Both halves of a decouple at `mid`, each solved recursively, joined.
+    fn split_at(
+        &mut self,
+        start: &Pose,
+        mid: &Pose,
+        goal: &Pose,
+        held: Option<&Held>,
+        depth: usize,
+    ) -> Result<Option<Chain>> {
         self.stats.decouples += 1;
-        let Some(first_path) = self.replan_half(&start, &mid) else { return Ok(None) };
+        let Some(first_path) = self.replan_half(start, mid) else { return Ok(None) };
         let Some(first) = self.solve(&first_path, held, depth + 1)? else { return Ok(None) };
         let last = first.segments.last().expect("a chain has segments");
         let held_mid = Held {
             grasp: last.grasp.index,
             q: last.joint_path.last().expect("a segment has waypoints").clone(),
         };
-        let Some(second_path) = self.replan_half(&mid, &goal) else { return Ok(None) };
+        let Some(second_path) = self.replan_half(mid, goal) else { return Ok(None) };
         let Some(second) = self.solve(&second_path, Some(&held_mid), depth + 1)? else {
             return Ok(None);
         };
-        Ok(Some(join(first, second, &mid)))
+        Ok(Some(join(first, second, mid)))
     }
 
     fn replan_half(&mut self, a: &Pose, b: &Pose) -> Option<Vec<Pose>> {
@@ -604,6 +637,38 @@ pub fn decouple(start: &Pose, goal: &Pose) -> Option<Pose> {
     let mut half = start.to_array();
     half[axis] += diff / 2.0;
     Some(Pose::from_array(half))
+}
+
+/// The intermediate poses decouple may try for `start` to `goal`, best first: [`decouple`]'s
+/// (Alg. 1), then `start` rotated in place about each other axis whose angle differs from the
+/// goal's, that angle set to the goal's (farthest first), then the same at the goal's end (the
+/// goal with one angle set back to the start's, so the last half is the in-place rotation).
+/// Poses equal to an end or to an earlier candidate are left out.
+pub fn decouple_candidates(start: &Pose, goal: &Pose) -> Vec<Pose> {
+    const SAME: Real = 1e-6;
+    let metric = PoseMetric::default();
+    let mut res: Vec<Pose> = decouple(start, goal).into_iter().collect();
+    let d = start.delta(goal);
+    let mut axes: Vec<usize> = (3..6).filter(|&i| d[i].abs() >= SAME).collect();
+    axes.sort_by(|&a, &b| d[b].abs().total_cmp(&d[a].abs()));
+    let at_start = axes.iter().map(|&i| {
+        let mut a = start.to_array();
+        a[i] += d[i];
+        Pose::from_array(a)
+    });
+    let at_goal = axes.iter().map(|&i| {
+        let mut a = goal.to_array();
+        a[i] -= d[i];
+        Pose::from_array(a)
+    });
+    for p in at_start.chain(at_goal) {
+        let new =
+            [start, goal].into_iter().chain(res.iter()).all(|q| metric.distance(&p, q) >= SAME);
+        if new {
+            res.push(p);
+        }
+    }
+    res
 }
 
 /// `path` with poses interpolated in between so that consecutive poses are at most

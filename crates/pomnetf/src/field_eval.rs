@@ -9,7 +9,7 @@ use anyhow::Context;
 use pomnetf_bench::cases::random_queries;
 use pomnetf_field::checkpoint;
 use pomnetf_field::eval::FieldEvaluator;
-use pomnetf_geometry::{AlwaysReachable, Object, Reachability, Real, Scene};
+use pomnetf_geometry::{AlwaysReachable, ConstantSpeedField, Object, Reachability, Real, Scene};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
 use pomnetf_kinematics::reach::{ReachConfig, ReachMap};
@@ -48,7 +48,9 @@ pub(crate) struct EvalArgs {
     stop: Option<Real>,
     /// Also run the full planner (flow, OManip with the Panda and regrasps, smoothing, the
     /// shared plan validator) on each query; the queries' poses are then also reachable (the
-    /// Panda's reachability map of the scene, cached in `--cache`).
+    /// Panda's reachability map of the scene, cached in `--cache`). As a control, the same
+    /// planner on the straight line (T = distance) runs on the queries whose straight object
+    /// path is valid: it bounds what the arm side can do on easy queries.
     #[arg(long)]
     arm: bool,
     /// Folder of the reachability-map cache.
@@ -130,6 +132,11 @@ pub(crate) fn run_eval(args: &EvalArgs) -> anyhow::Result<Value> {
         .iter()
         .map(|f| FieldPlanner::new(&name, f, planner_cfg.clone()).map_err(anyhow::Error::from))
         .collect::<anyhow::Result<Vec<_>>>()?;
+    // The control: the same planner on a field whose flow is the straight line (T = distance),
+    // run where the straight object path is valid; it bounds what OManip can do on easy queries.
+    let straight_field = ConstantSpeedField { metric, speed: 1.0 };
+    let straight_planner = FieldPlanner::new("straight", &straight_field, planner_cfg.clone())?;
+    let (mut straight_tried, mut straight_arm_solved) = (0usize, 0usize);
     let (mut arm_solved, mut arm_regrasp, mut arm_ms) = (0usize, 0usize, Vec::new());
     let mut arm_reasons = std::collections::BTreeMap::<String, usize>::new();
     let mut failures = Vec::new();
@@ -206,6 +213,19 @@ pub(crate) fn run_eval(args: &EvalArgs) -> anyhow::Result<Value> {
                     .to_string(),
             };
             *arm_reasons.entry(reason).or_default() += 1;
+            if straight.is_ok() {
+                straight_tried += 1;
+                let out = straight_planner.plan(&problem)?;
+                let ok = out.is_solved();
+                if !ok && std::env::var_os("POMNETF_DIAG").is_some() {
+                    eprintln!(
+                        "DIAG q{i} {} {}",
+                        names[k],
+                        serde_json::to_string(&out.stats().omanip)?
+                    );
+                }
+                straight_arm_solved += usize::from(ok);
+            }
         }
     }
     let pct = |x: usize| if n == 0 { 0.0 } else { 100.0 * x as Real / n as Real };
@@ -229,6 +249,10 @@ pub(crate) fn run_eval(args: &EvalArgs) -> anyhow::Result<Value> {
             "with_regrasp": arm_regrasp,
             "median_plan_ms": median(arm_ms.clone()),
             "outcomes": arm_reasons,
+            "straight_line_control": {
+                "queries_with_valid_straight_path": straight_tried,
+                "solved": straight_arm_solved,
+            },
         })),
     }))
 }

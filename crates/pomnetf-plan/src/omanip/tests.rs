@@ -124,7 +124,34 @@ fn settings_out_of_range_are_refused() {
     assert!(err.contains("omanip.waypoint_translation"), "{err}");
     let cfg = OManipConfig { first_waypoint_attempts: 0, ..OManipConfig::default() };
     assert!(cfg.check().is_err());
+    let cfg = OManipConfig { decouple_candidates: 0, ..OManipConfig::default() };
+    assert!(cfg.check().unwrap_err().to_string().contains("omanip.decouple_candidates"));
     OManipConfig::default().check().unwrap();
+}
+
+#[test]
+fn decouple_candidates_start_with_algorithm_1_and_rotate_in_place_at_either_end() {
+    let start = Pose::new(0.3, 0.1, 0.2, 0.1, 0.2, 0.3);
+    let goal = Pose::new(0.6, -0.1, 0.3, 0.5, -1.0, 0.0);
+    let c = decouple_candidates(&start, &goal);
+    let metric = PoseMetric::default();
+    assert!(metric.distance(&c[0], &decouple(&start, &goal).unwrap()) < 1e-12);
+    // Three axes differ: three in-place rotations at the start, three at the goal.
+    assert_eq!(c.len(), 6);
+    for (i, p) in c.iter().enumerate() {
+        let d_start = p.delta(&start);
+        let d_goal = p.delta(&goal);
+        let at_start = d_start[..3].iter().all(|v| v.abs() < 1e-12);
+        let at_goal = d_goal[..3].iter().all(|v| v.abs() < 1e-12);
+        assert_eq!((at_start, at_goal), (i < 3, i >= 3), "candidate {i}: {p:?}");
+        // Exactly one angle differs from the end it sits at.
+        let d = if at_start { d_start } else { d_goal };
+        assert_eq!(d[3..].iter().filter(|v| v.abs() > 1e-9).count(), 1, "candidate {i}");
+    }
+    // The farthest axis (pitch, 1.2 rad) first at the start, then roll (0.4), then yaw (0.3).
+    assert!((c[1].roll - 0.5).abs() < 1e-12 && (c[2].yaw - 0.0).abs() < 1e-12);
+    // A pure translation has no in-place rotation to offer.
+    assert!(decouple_candidates(&start, &Pose::new(0.6, 0.1, 0.2, 0.1, 0.2, 0.3)).is_empty());
 }
 
 #[test]
