@@ -1,6 +1,20 @@
-//! `pomnetf-baselines`: the sampling-based planners of Table I.
-//!
-//! It will hold RRT-Connect over object poses in SE(3) and a JIST-like planner (a task-space
-//! navigation function guiding a Jacobian-steered tree in joint space), each implementing the
-//! planning crate's `Planner` trait (SPEC.md §7).
-//! This crate is empty until the baselines issue lands.
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+#![allow(
+    clippy::result_large_err,
+    reason = "the Planner trait returns pomnetf_plan::Error unboxed; its constructors do the same"
+)]
+
+mod finish;
+pub mod jist;
+pub mod navigation;
+
+pub mod nn;
+pub mod rrt_connect;
+pub mod space;
+
+pub use jist::{Jist, JistConfig};
+pub use navigation::{NavigationConfig, NavigationFunction};
+pub use nn::PoseTree;
+pub use rrt_connect::{RrtConnect, RrtConnectConfig, RrtPath, RrtStop};
+pub use space::ObjectSpace;

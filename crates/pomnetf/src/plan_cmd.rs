@@ -1,16 +1,19 @@
 //! `pomnetf plan`: one planning query with a trained field (the flow of Eq. 13, then OManip,
-//! RMP smoothing and the shared validation of `pomnetf_plan`); the full plan JSON to `--out`
-//! and a summary on stdout.
+//! RMP smoothing and the shared validation of `pomnetf_plan`) or with a baseline of
+//! `pomnetf_baselines` (RRT-Connect, JIST); the full plan JSON to `--out` and a summary on
+//! stdout.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use clap::Args;
+use pomnetf_baselines::{Jist, JistConfig, RrtConnect, RrtConnectConfig};
 use pomnetf_field::eval::FieldEvaluator;
 use pomnetf_field::train::Variant;
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
 use pomnetf_plan::{FieldPlanner, FieldPlannerConfig, Limits, PlanOutcome, Planner, Problem};
+use serde::de::DeserializeOwned;
 use serde_json::{Value, json};
 
 use crate::{Collision, load_object, load_scene, parse_pose};
@@ -37,15 +40,19 @@ pub(crate) struct PlanArgs {
     /// The planner; a field planner's name must match the checkpoint's variant.
     #[arg(long, value_enum, default_value_t = PlannerArg::PomNetf)]
     planner: PlannerArg,
-    /// A TOML file of planner settings (`[flow]`, `[omanip]`, `[validation]`, `smoothing`,
-    /// `[rmp]`; see docs/formats.md).
+    /// A TOML file of planner settings: for the field planners `[flow]`, `[omanip]`,
+    /// `[validation]`, `smoothing`, `[rmp]` (see docs/formats.md); for the baselines the fields
+    /// of `RrtConnectConfig` or `JistConfig` (pomnetf-baselines).
     #[arg(long)]
     config: Option<PathBuf>,
     /// Seed of the grasp sampler.
     #[arg(long, default_value_t = 0)]
     grasp_seed: u64,
-    /// Wall-clock budget of the planner, seconds.
-    #[arg(long, default_value_t = Limits::default().time_s)]
+    /// Seed of a baseline's sampling (RRT-Connect, JIST); it overrides the config's `seed`.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Wall-clock budget of the planner, seconds (positive).
+    #[arg(long, allow_hyphen_values = true, default_value_t = Limits::default().time_s)]
     time_limit: f64,
     /// Collision geometry of mesh objects.
     #[arg(long, value_enum, default_value_t = Collision::Hull)]
@@ -64,9 +71,9 @@ enum PlannerArg {
     Ntfields,
     /// The field planner on a P-NTFields checkpoint.
     PNtfields,
-    /// RRT-Connect in SE(3), then OManip (not yet available).
+    /// RRT-Connect in SE(3), then OManip.
     RrtConnect,
-    /// The JIST-like planner (not yet available).
+    /// The JIST-like planner (a navigation function guiding a Jacobian-steered tree).
     Jist,
 }
 
@@ -95,8 +102,11 @@ impl PlannerArg {
 /// Runs `pomnetf plan`; the summary JSON.
 pub(crate) fn run_plan(args: &PlanArgs) -> anyhow::Result<Value> {
     let name = args.planner.name();
+    if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
+        bail!("--time-limit {}: must be a positive number of seconds", args.time_limit);
+    }
     let Some(variant) = args.planner.variant() else {
-        bail!("--planner {name}: not yet available (baselines issue)");
+        return run_baseline(args);
     };
     let Some(checkpoint) = args.checkpoint.as_deref() else {
         bail!("--planner {name} needs --checkpoint, a folder written by `pomnetf train`");
@@ -123,7 +133,7 @@ pub(crate) fn run_plan(args: &PlanArgs) -> anyhow::Result<Value> {
     let object = load_object(&args.object, args.collision)?;
     let start = parse_pose(&args.start).context("--start")?;
     let goal = parse_pose(&args.goal).context("--goal")?;
-    let cfg = read_config(args.config.as_deref())?;
+    let cfg: FieldPlannerConfig = read_config(args.config.as_deref())?;
     let robot = Robot::panda();
     let grasps =
         sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), args.grasp_seed);
@@ -139,17 +149,62 @@ pub(crate) fn run_plan(args: &PlanArgs) -> anyhow::Result<Value> {
         "scene": scene.name,
         "object": object.name,
         "object_seen_in_training": meta.objects.contains(&object.name),
-        "start": problem.start(),
-        "goal": problem.goal(),
-        "grasps": grasps.len(),
-        "solved": outcome.is_solved(),
-        "stats": outcome.stats(),
     });
-    match &outcome {
+    finish_summary(&mut summary, &problem, grasps.len(), &outcome, &args.out)?;
+    Ok(summary)
+}
+
+/// `pomnetf plan --planner rrt-connect | jist`: no checkpoint.
+fn run_baseline(args: &PlanArgs) -> anyhow::Result<Value> {
+    let name = args.planner.name();
+    if let Some(checkpoint) = &args.checkpoint {
+        bail!("--planner {name} plans without a field; drop --checkpoint {}", checkpoint.display());
+    }
+    let scene = load_scene(&args.scene)?;
+    let object = load_object(&args.object, args.collision)?;
+    let start = parse_pose(&args.start).context("--start")?;
+    let goal = parse_pose(&args.goal).context("--goal")?;
+    let planner: Box<dyn Planner> = match args.planner {
+        PlannerArg::RrtConnect => {
+            let mut cfg: RrtConnectConfig = read_config(args.config.as_deref())?;
+            cfg.seed = args.seed.unwrap_or(cfg.seed);
+            Box::new(RrtConnect::new(cfg)?)
+        }
+        _ => {
+            let mut cfg: JistConfig = read_config(args.config.as_deref())?;
+            cfg.seed = args.seed.unwrap_or(cfg.seed);
+            Box::new(Jist::new(cfg)?)
+        }
+    };
+    let robot = Robot::panda();
+    let grasps =
+        sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), args.grasp_seed);
+    let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal)?
+        .with_limits(Limits { time_s: args.time_limit })?;
+    let outcome = planner.plan(&problem)?;
+    let mut summary = json!({ "planner": name, "scene": scene.name, "object": object.name });
+    finish_summary(&mut summary, &problem, grasps.len(), &outcome, &args.out)?;
+    Ok(summary)
+}
+
+/// The summary fields every planner shares; the plan JSON written to `out` when solved.
+fn finish_summary(
+    summary: &mut Value,
+    problem: &Problem<'_>,
+    grasps: usize,
+    outcome: &PlanOutcome,
+    out: &Path,
+) -> anyhow::Result<()> {
+    summary["start"] = json!(problem.start());
+    summary["goal"] = json!(problem.goal());
+    summary["grasps"] = json!(grasps);
+    summary["solved"] = json!(outcome.is_solved());
+    summary["stats"] = json!(outcome.stats());
+    match outcome {
         PlanOutcome::Solved(plan) => {
             let text = serde_json::to_string_pretty(plan).expect("plans serialize");
-            std::fs::write(&args.out, text).with_context(|| format!("{}", args.out.display()))?;
-            summary["out"] = json!(args.out.display().to_string());
+            std::fs::write(out, text).with_context(|| format!("{}", out.display()))?;
+            summary["out"] = json!(out.display().to_string());
             summary["segments"] = json!(plan.segments.len());
             summary["regrasp_poses"] =
                 json!(plan.regrasps.iter().map(|r| r.pose).collect::<Vec<_>>());
@@ -161,7 +216,7 @@ pub(crate) fn run_plan(args: &PlanArgs) -> anyhow::Result<Value> {
             summary["reason"] = json!(failure.reason);
         }
     }
-    Ok(summary)
+    Ok(())
 }
 
 fn variant_name(variant: Variant) -> String {
@@ -172,8 +227,8 @@ fn variant_name(variant: Variant) -> String {
 }
 
 /// The planner settings of `--config`, or the defaults.
-fn read_config(path: Option<&Path>) -> anyhow::Result<FieldPlannerConfig> {
-    let Some(path) = path else { return Ok(FieldPlannerConfig::default()) };
+fn read_config<C: DeserializeOwned + Default>(path: Option<&Path>) -> anyhow::Result<C> {
+    let Some(path) = path else { return Ok(C::default()) };
     let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
     toml::from_str(&text).with_context(|| format!("{}: not a planner config", path.display()))
 }

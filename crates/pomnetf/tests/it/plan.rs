@@ -64,41 +64,48 @@ fn plan_with_a_tiny_field_writes_the_plan_or_says_why_not() {
 }
 
 #[test]
-fn baselines_are_not_yet_available() {
+fn baselines_plan_without_a_checkpoint() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("plan.json");
+    let out_arg = out.to_str().unwrap();
+    let base = [
+        "plan",
+        "--scene",
+        "tabletop",
+        "--object",
+        "004_sugar_box",
+        "--start",
+        "0.35,0.18,0.1,0,0,0",
+        "--goal",
+        "0.65,-0.18,0.1,0,0,1.0",
+        "--out",
+        out_arg,
+    ];
     for planner in ["rrt-connect", "jist"] {
+        let summary = ok_json(&[&base[..], &["--planner", planner, "--seed", "0"]].concat());
+        assert_eq!(summary["planner"], planner);
+        assert_eq!(summary["solved"], true, "{summary}");
+        let plan: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert_eq!(plan["planner"], planner);
+        assert!(plan["stats"]["validation"].is_object());
+        std::fs::remove_file(&out).unwrap();
+    }
+    for limit in ["0", "-1", "NaN"] {
         check_error(
-            &[
-                "plan",
-                "--scene",
-                "tabletop",
-                "--object",
-                "004_sugar_box",
-                "--start",
-                "0.35,0.18,0.1,0,0,0",
-                "--goal",
-                "0.65,0.18,0.1,0,0,0",
-                "--planner",
-                planner,
-                "--out",
-                "plan.json",
-            ],
-            &[planner, "not yet available (baselines issue)"],
+            &[&base[..], &["--planner", "rrt-connect", "--time-limit", limit]].concat(),
+            &["--time-limit", "positive"],
         );
     }
+    let bad = super::write(dir.path(), "rrt.toml", "rang = 0.1\n");
     check_error(
-        &[
-            "plan",
-            "--scene",
-            "tabletop",
-            "--object",
-            "004_sugar_box",
-            "--start",
-            "0.35,0.18,0.1,0,0,0",
-            "--goal",
-            "0.65,0.18,0.1,0,0,0",
-            "--out",
-            "plan.json",
-        ],
-        &["needs --checkpoint"],
+        &[&base[..], &["--planner", "rrt-connect", "--config", &bad]].concat(),
+        &["rrt.toml", "rang"],
     );
+    check_error(
+        &[&base[..], &["--planner", "jist", "--checkpoint", "somewhere"]].concat(),
+        &["--planner jist", "drop --checkpoint"],
+    );
+    // The field planners still need one.
+    check_error(&base, &["needs --checkpoint"]);
 }

@@ -1,0 +1,476 @@
+//! RRT-Connect (Kuffner and LaValle 2000) over the object's poses in SE(3), then shortcut
+//! smoothing that keeps clearance, then OManip for the arm (paper Sec. V).
+//!
+//! - [`RrtConnect`]: the [`Planner`] (`rrt-connect`).
+//! - [`object_path`]: the object path alone: two trees, from the start and from the goal, each
+//!   step extending one toward a random pose and connecting the other to the new node, until
+//!   they meet, [`RrtConnectConfig::max_iterations`] are spent, or the deadline passes.
+//! - [`shortcut`]: random shortcuts of a path that shorten it (in `PoseMetric`) and keep its
+//!   smallest clearance over the stretch they replace, or at least
+//!   [`RrtConnectConfig::safe_clearance`]: short paths with a large minimum clearance, the
+//!   objective the paper sets its sampling baselines.
+//!
+//! # Choices
+//!
+//! - Nearest neighbours by [`PoseTree`] (kiddo) in the embedding of [`crate::nn`]; a step
+//!   moves at most [`RrtConnectConfig::range`] and [`RrtConnectConfig::range_rotation`] along
+//!   `Pose::interpolate`, the motion checked by [`ObjectSpace::motion`] (the validator's check
+//!   at its 2 mm, 1 degree resolution, and IK_r when the problem has a map).
+//! - Samples: the position uniform in the workspace; the rotation uniform over SO(3) for a share
+//!   [`RrtConnectConfig::uniform_rotation`] of them, otherwise on the shortest arc between the
+//!   start's and the goal's rotations. OManip has to carry the object along the path with one
+//!   grasp where it can, and random detours in rotation make that harder for nothing.
+//! - Deterministic for a seed: the RNG is `ChaCha8Rng::seed_from_u64(seed)`, and the runs stop on
+//!   an iteration cap before the time limit in normal cases; only a run cut by the deadline
+//!   depends on the clock.
+//! - Decouple's halves (OManip) are planned by RRT-Connect too, with seeds derived from the
+//!   planner's.
+
+use std::time::{Duration, Instant};
+
+use pomnetf_geometry::sample::uniform_pose;
+use pomnetf_geometry::{Pose, Real};
+use pomnetf_plan::{
+    Error, FailureReason, FlowStats, FlowStop, OManipConfig, OManipOutcome, PlanOutcome, PlanStats,
+    PlanValidationConfig, Planner, Problem, Result, RmpConfig, omanip,
+};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
+
+use crate::finish::Tail;
+use crate::nn::PoseTree;
+use crate::space::ObjectSpace;
+
+/// RRT-Connect over object poses, then OManip, smoothing and the shared validation.
+#[derive(Debug, Clone)]
+pub struct RrtConnect {
+    cfg: RrtConnectConfig,
+}
+
+/// Settings of [`RrtConnect`]; every default is documented.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RrtConnectConfig {
+    /// Seed of the sampler and the shortcuts. Default: 0.
+    pub seed: u64,
+    /// Iterations (one extension and one connection each) before giving up. Default: 20 000.
+    pub max_iterations: usize,
+    /// Largest translation of one extension, m. Default: 0.05.
+    pub range: Real,
+    /// Largest rotation of one extension, rad. Default: 0.25.
+    pub range_rotation: Real,
+    /// Share of samples whose rotation is uniform over SO(3), in [0, 1]; the others lie on the
+    /// shortest arc between the start's and the goal's rotations. Default: 0.25.
+    pub uniform_rotation: Real,
+    /// Shortcut attempts on the path found. Default: 200.
+    pub shortcut_attempts: usize,
+    /// A shortcut must keep at least the smaller of this and the smallest clearance of the
+    /// stretch it replaces, m. Default: 0.01.
+    pub safe_clearance: Real,
+    /// OManip. Default: `OManipConfig::default()`.
+    pub omanip: OManipConfig,
+    /// The validation; its object part is also the motion check of the trees. Default:
+    /// `PlanValidationConfig::default()`.
+    pub validation: PlanValidationConfig,
+    /// RMP smoothing of each segment after OManip. Default: true.
+    pub smoothing: bool,
+    /// The smoother. Default: `RmpConfig::default()`.
+    pub rmp: RmpConfig,
+}
+
+/// An object path of [`object_path`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RrtPath {
+    /// From the start to the goal when [`RrtStop::Connected`]; empty otherwise.
+    pub poses: Vec<Pose>,
+    /// Why the search stopped.
+    pub stop: RrtStop,
+    /// Iterations made.
+    pub iterations: usize,
+    /// Nodes in both trees.
+    pub nodes: usize,
+    /// The smallest embedding distance (m) seen between a new node and the other tree (0 when
+    /// connected).
+    pub gap: Real,
+}
+
+/// Why [`object_path`] stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RrtStop {
+    /// The trees met.
+    Connected,
+    /// [`RrtConnectConfig::max_iterations`] were made.
+    IterationLimit,
+    /// The deadline passed.
+    TimeLimit,
+}
+
+impl Default for RrtConnectConfig {
+    fn default() -> RrtConnectConfig {
+        RrtConnectConfig {
+            seed: 0,
+            max_iterations: 20_000,
+            range: 0.05,
+            range_rotation: 0.25,
+            uniform_rotation: 0.25,
+            shortcut_attempts: 200,
+            safe_clearance: 0.01,
+            omanip: OManipConfig::default(),
+            validation: PlanValidationConfig::default(),
+            smoothing: true,
+            rmp: RmpConfig::default(),
+        }
+    }
+}
+
+impl RrtConnectConfig {
+    /// Refuses settings the planner cannot work with.
+    pub fn check(&self) -> Result<()> {
+        let object = &self.validation.object;
+        for (what, value) in [
+            ("range", self.range),
+            ("range_rotation", self.range_rotation),
+            ("validation.object.max_translation_step", object.max_translation_step),
+            ("validation.object.max_rotation_step", object.max_rotation_step),
+        ] {
+            positive(what, value)?;
+        }
+        if !(0.0..=1.0).contains(&self.uniform_rotation) {
+            return Err(invalid("uniform_rotation", self.uniform_rotation, "must be in [0, 1]"));
+        }
+        if !(self.safe_clearance.is_finite() && self.safe_clearance >= 0.0) {
+            return Err(invalid("safe_clearance", self.safe_clearance, "must be at least 0"));
+        }
+        if self.max_iterations == 0 {
+            return Err(invalid("max_iterations", 0.0, "must be at least 1"));
+        }
+        self.omanip.check()
+    }
+}
+
+impl RrtConnect {
+    /// The planner; refuses settings it cannot work with ([`RrtConnectConfig::check`]).
+    pub fn new(cfg: RrtConnectConfig) -> Result<RrtConnect> {
+        cfg.check()?;
+        Ok(RrtConnect { cfg })
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &RrtConnectConfig {
+        &self.cfg
+    }
+}
+
+impl Planner for RrtConnect {
+    fn name(&self) -> &str {
+        "rrt-connect"
+    }
+
+    fn plan(&self, problem: &Problem<'_>) -> Result<PlanOutcome> {
+        let cfg = &self.cfg;
+        let started = Instant::now();
+        let deadline = deadline_after(started, problem.limits().time_s);
+        let tail = Tail {
+            name: self.name(),
+            smoothing: cfg.smoothing,
+            rmp: &cfg.rmp,
+            validation: &cfg.validation,
+            started,
+        };
+        let mut stats = PlanStats::default();
+        if problem.grasps().is_empty() {
+            return Ok(tail.fail(FailureReason::NoGrasps, stats));
+        }
+        if let Some(reason) = problem.unreachable_end() {
+            return Ok(tail.fail(reason, stats));
+        }
+        let space = ObjectSpace::new(problem, &cfg.validation.object);
+        let path_started = Instant::now();
+        let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+        let mut path =
+            object_path(&space, problem.start(), problem.goal(), cfg, &mut rng, deadline);
+        let stop = match path.stop {
+            RrtStop::Connected => FlowStop::Met,
+            RrtStop::IterationLimit | RrtStop::TimeLimit => FlowStop::StepLimit,
+        };
+        stats.flow = Some(FlowStats {
+            stop,
+            steps: path.iterations,
+            poses: path.poses.len(),
+            gap: path.gap,
+        });
+        match path.stop {
+            RrtStop::Connected => {}
+            RrtStop::TimeLimit => {
+                stats.timings.flow_s = path_started.elapsed().as_secs_f64();
+                let elapsed_s = started.elapsed().as_secs_f64();
+                return Ok(tail.fail(FailureReason::TimeLimit { elapsed_s }, stats));
+            }
+            RrtStop::IterationLimit => {
+                stats.timings.flow_s = path_started.elapsed().as_secs_f64();
+                return Ok(tail.fail(FailureReason::ObjectPath { stop, gap: path.gap }, stats));
+            }
+        }
+        shortcut(&space, &mut path.poses, cfg, &mut rng, deadline);
+        if let Some(flow) = &mut stats.flow {
+            flow.poses = path.poses.len();
+        }
+        let top_path = path_started.elapsed();
+        // Decouple's halves by RRT-Connect as well, timed into flow_s.
+        let omanip_started = Instant::now();
+        let mut half_paths = Duration::ZERO;
+        let mut halves = 0u64;
+        let mut replan = |a: &Pose, b: &Pose| {
+            let t = Instant::now();
+            halves += 1;
+            let mut rng = ChaCha8Rng::seed_from_u64(derived_seed(cfg.seed, halves));
+            let mut half = object_path(&space, a, b, cfg, &mut rng, deadline);
+            let res = (half.stop == RrtStop::Connected).then(|| {
+                shortcut(&space, &mut half.poses, cfg, &mut rng, deadline);
+                half.poses
+            });
+            half_paths += t.elapsed();
+            res
+        };
+        let outcome = omanip(problem, &path.poses, &mut replan, &cfg.omanip, deadline)?;
+        stats.timings.flow_s = (top_path + half_paths).as_secs_f64();
+        stats.timings.omanip_s = omanip_started.elapsed().saturating_sub(half_paths).as_secs_f64();
+        match outcome {
+            OManipOutcome::Solved(solution) => {
+                stats.omanip = solution.stats;
+                Ok(tail.finish(problem, solution.segments, solution.regrasps, stats))
+            }
+            OManipOutcome::Failed(f) => {
+                stats.omanip = f.stats;
+                Ok(tail.fail(f.reason, stats))
+            }
+        }
+    }
+}
+
+/// RRT-Connect from `start` to `goal` in `space` (see the module docs), drawing from `rng`,
+/// until the trees meet, `cfg.max_iterations` are made or `deadline` passes. Both ends must be
+/// valid poses (a `Problem`'s are); an invalid end gives an unconnected path.
+pub fn object_path(
+    space: &ObjectSpace<'_, '_>,
+    start: &Pose,
+    goal: &Pose,
+    cfg: &RrtConnectConfig,
+    rng: &mut impl Rng,
+    deadline: Instant,
+) -> RrtPath {
+    let w = space.metric().rot_weight;
+    let mut trees = [Tree::new(*start, w), Tree::new(*goal, w)];
+    let mut gap = crate::nn::embedding_distance(start, goal, w);
+    let unconnected = |stop, iterations, trees: &[Tree; 2], gap| RrtPath {
+        poses: Vec::new(),
+        stop,
+        iterations,
+        nodes: trees[0].len() + trees[1].len(),
+        gap,
+    };
+    if !space.is_valid(start) || !space.is_valid(goal) {
+        return unconnected(RrtStop::IterationLimit, 0, &trees, gap);
+    }
+    // The ends see each other: the straight motion.
+    if space.motion(start, goal).is_some() {
+        return RrtPath {
+            poses: vec![*start, *goal],
+            stop: RrtStop::Connected,
+            iterations: 0,
+            nodes: 2,
+            gap: 0.0,
+        };
+    }
+    // `a` is the tree extended this iteration: 0 (start) on even iterations.
+    for iteration in 0..cfg.max_iterations {
+        if iteration % 8 == 0 && Instant::now() > deadline {
+            return unconnected(RrtStop::TimeLimit, iteration, &trees, gap);
+        }
+        let a = iteration % 2;
+        let target = sample(space, start, goal, cfg, rng);
+        let new = match extend(space, &mut trees[a], &target, cfg) {
+            Extend::Trapped => continue,
+            Extend::Advanced(i) | Extend::Reached(i) => i,
+        };
+        let new_pose = trees[a].poses[new];
+        let b = 1 - a;
+        if let Some((_, d)) = trees[b].nn.nearest(&new_pose) {
+            gap = gap.min(d);
+        }
+        let met = loop {
+            match extend(space, &mut trees[b], &new_pose, cfg) {
+                Extend::Advanced(_) => continue,
+                Extend::Reached(j) => break Some(j),
+                Extend::Trapped => break None,
+            }
+        };
+        if let Some(j) = met {
+            let mut poses = trees[a].branch(new);
+            let mut rest = trees[b].branch(j);
+            rest.reverse();
+            poses.extend_from_slice(&rest[1..]);
+            if a == 1 {
+                poses.reverse();
+            }
+            // The ends are the problem's exactly.
+            poses[0] = *start;
+            *poses.last_mut().expect("a path has two ends") = *goal;
+            let nodes = trees[0].len() + trees[1].len();
+            return RrtPath {
+                poses,
+                stop: RrtStop::Connected,
+                iterations: iteration + 1,
+                nodes,
+                gap: 0.0,
+            };
+        }
+    }
+    unconnected(RrtStop::IterationLimit, cfg.max_iterations, &trees, gap)
+}
+
+/// Random shortcuts of `path` (see the module docs), `cfg.shortcut_attempts` of them or until
+/// `deadline`; the ends stay. Returns the number accepted.
+pub fn shortcut(
+    space: &ObjectSpace<'_, '_>,
+    path: &mut Vec<Pose>,
+    cfg: &RrtConnectConfig,
+    rng: &mut impl Rng,
+    deadline: Instant,
+) -> usize {
+    let metric = *space.metric();
+    // The smallest clearance of each edge (0 for one that does not check: it is never kept
+    // for its clearance).
+    let mut clearance: Vec<Real> =
+        path.windows(2).map(|w| space.motion(&w[0], &w[1]).unwrap_or(0.0)).collect();
+    let mut accepted = 0;
+    for attempt in 0..cfg.shortcut_attempts {
+        if path.len() < 3 || (attempt % 8 == 0 && Instant::now() > deadline) {
+            break;
+        }
+        let i = rng.random_range(0..path.len() - 2);
+        let j = rng.random_range(i + 2..path.len());
+        let old: Real = path[i..=j].windows(2).map(|w| metric.distance(&w[0], &w[1])).sum();
+        if metric.distance(&path[i], &path[j]) >= old - 1e-9 {
+            continue;
+        }
+        let keep =
+            clearance[i..j].iter().copied().fold(Real::INFINITY, Real::min).min(cfg.safe_clearance);
+        if let Some(c) = space.motion(&path[i], &path[j]).filter(|c| *c >= keep) {
+            path.drain(i + 1..j);
+            clearance.splice(i..j, [c]);
+            accepted += 1;
+        }
+    }
+    accepted
+}
+
+/// A tree of poses with parents.
+#[derive(Debug)]
+struct Tree {
+    poses: Vec<Pose>,
+    parents: Vec<usize>,
+    nn: PoseTree,
+}
+
+enum Extend {
+    Trapped,
+    Advanced(usize),
+    Reached(usize),
+}
+
+impl Tree {
+    fn new(root: Pose, rot_weight: Real) -> Tree {
+        let mut nn = PoseTree::new(rot_weight);
+        nn.add(&root);
+        Tree { poses: vec![root], parents: vec![0], nn }
+    }
+
+    fn len(&self) -> usize {
+        self.poses.len()
+    }
+
+    fn add(&mut self, pose: Pose, parent: usize) -> usize {
+        self.poses.push(pose);
+        self.parents.push(parent);
+        self.nn.add(&pose)
+    }
+
+    /// The poses from the root to node `i`.
+    fn branch(&self, mut i: usize) -> Vec<Pose> {
+        let mut res = vec![self.poses[i]];
+        while i != 0 {
+            i = self.parents[i];
+            res.push(self.poses[i]);
+        }
+        res.reverse();
+        res
+    }
+}
+
+/// One step of `tree` toward `target`.
+fn extend(
+    space: &ObjectSpace<'_, '_>,
+    tree: &mut Tree,
+    target: &Pose,
+    cfg: &RrtConnectConfig,
+) -> Extend {
+    let (near, _) = tree.nn.nearest(target).expect("a tree has its root");
+    let from = tree.poses[near];
+    let (t, r) = (from.translation_distance(target), from.rotation_angle(target));
+    if t == 0.0 && r == 0.0 {
+        return Extend::Reached(near);
+    }
+    let s = (cfg.range / t).min(cfg.range_rotation / r);
+    let reached = s >= 1.0;
+    let new = if reached { *target } else { from.interpolate(target, s) };
+    if !space.is_valid(&new) || space.motion(&from, &new).is_none() {
+        return Extend::Trapped;
+    }
+    let i = tree.add(new, near);
+    if reached { Extend::Reached(i) } else { Extend::Advanced(i) }
+}
+
+/// A random pose: the position uniform in the workspace, the rotation as the module docs say.
+fn sample(
+    space: &ObjectSpace<'_, '_>,
+    start: &Pose,
+    goal: &Pose,
+    cfg: &RrtConnectConfig,
+    rng: &mut impl Rng,
+) -> Pose {
+    let uniform = uniform_pose(&space.problem().scene().workspace, rng);
+    if rng.random::<Real>() < cfg.uniform_rotation {
+        return uniform;
+    }
+    let on_arc = start.interpolate(goal, rng.random());
+    Pose { x: uniform.x, y: uniform.y, z: uniform.z, ..on_arc }
+}
+
+/// `started + time_s`, far in the future for a budget too large to represent.
+pub(crate) fn deadline_after(started: Instant, time_s: Real) -> Instant {
+    let far = Duration::from_secs(365 * 24 * 3600);
+    let budget = Duration::try_from_secs_f64(time_s).unwrap_or(far).min(far);
+    started + budget
+}
+
+/// The seed of the `k`-th derived run (decouple's halves).
+fn derived_seed(seed: u64, k: u64) -> u64 {
+    seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+}
+
+fn positive(what: &str, value: Real) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(what, value, "must be positive"))
+    }
+}
+
+pub(crate) fn invalid(what: &str, value: Real, reason: &'static str) -> Error {
+    Error::InvalidValue { what: what.to_string(), value, reason }
+}
+
+#[cfg(test)]
+mod tests;
