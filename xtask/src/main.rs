@@ -1,18 +1,27 @@
 //! Project automation, run as `cargo xtask <command>` (STYLE.md §9).
 //!
-//! - `reproduce-table1`: the paper's Table I from our code (lands with the reproduction issue).
-//! - `reproduce-table2`: training hours per variant and scene (same).
-//! - `bench-check`: hot-path benchmarks against a committed baseline (same).
+//! - `reproduce-table1 [--profile quick|smoke|paper|FILE] [--scenes a,b] [--methods a,b]
+//!   [--objects-dir DIR]`: builds and runs `pomnetf-bench` (release; the smoke profile in the
+//!   dev profile, which CI has built already), then renders the paper's Table I with the
+//!   paper's figures beside ours into `target/pomnetf/table1.{md,json}` and prints it.
+//! - `reproduce-table2 [same flags]`: trains (or reuses) the field methods' fields and renders
+//!   the training hours beside the paper's into `target/pomnetf/table2.{md,json}`.
+//! - `bench-check`: hot-path benchmarks against a committed baseline (not yet available).
 //!
 //! The tidy checks are `#[test]`s in `tidy.rs`, so `cargo test` runs them.
 
-use std::path::PathBuf;
-use std::process::ExitCode;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode, Stdio};
 
+use anyhow::{Context, bail};
+
+mod tables;
 #[cfg(test)]
 mod tidy;
 
-const USAGE: &str = "usage: cargo xtask <reproduce-table1 | reproduce-table2 | bench-check>";
+const USAGE: &str = "usage: cargo xtask <reproduce-table1 | reproduce-table2 | bench-check> \
+                     [--profile quick|smoke|paper|FILE] [--scenes a,b] [--methods a,b] \
+                     [--objects-dir DIR]";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -20,31 +29,174 @@ fn main() -> ExitCode {
         eprintln!("{USAGE}");
         return ExitCode::from(2);
     };
-    match command.as_str() {
-        "reproduce-table1" | "reproduce-table2" | "bench-check" => {
+    let res = match command.as_str() {
+        "reproduce-table1" => reproduce(&args[1..], Table::One),
+        "reproduce-table2" => reproduce(&args[1..], Table::Two),
+        "bench-check" => {
             eprintln!(
-                "`cargo xtask {command}`: not yet available. It lands with the reproduction issue \
-                 (pomnetf-bench); today the project provides the geometry and field crates and the `pomnetf` \
-                 program (see README.md)."
+                "`cargo xtask bench-check`: not yet available; it lands with the reproduction \
+                 issue's benchmark gate. `cargo bench` runs the criterion benches today."
             );
-            ExitCode::FAILURE
+            return ExitCode::FAILURE;
         }
         "-h" | "--help" | "help" => {
             println!("{USAGE}");
-            ExitCode::SUCCESS
+            return ExitCode::SUCCESS;
         }
         other => {
             eprintln!("unknown command `{other}`\n{USAGE}");
-            ExitCode::from(2)
+            return ExitCode::from(2);
+        }
+    };
+    match res {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
         }
     }
 }
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Table {
+    One,
+    Two,
+}
+
+/// The flags of the reproduce commands.
+#[derive(Debug, Default, PartialEq)]
+struct Flags {
+    profile: Option<String>,
+    scenes: Option<String>,
+    methods: Option<String>,
+    objects_dir: Option<String>,
+}
+
+fn parse_flags(args: &[String]) -> anyhow::Result<Flags> {
+    let mut flags = Flags::default();
+    let mut it = args.iter();
+    while let Some(flag) = it.next() {
+        let (name, inline) = match flag.split_once('=') {
+            Some((n, v)) => (n, Some(v.to_string())),
+            None => (flag.as_str(), None),
+        };
+        let slot = match name {
+            "--profile" => &mut flags.profile,
+            "--scenes" => &mut flags.scenes,
+            "--methods" => &mut flags.methods,
+            "--objects-dir" => &mut flags.objects_dir,
+            _ => bail!("unknown flag `{flag}`\n{USAGE}"),
+        };
+        let value = match inline {
+            Some(v) => v,
+            None => it.next().with_context(|| format!("{name} needs a value"))?.clone(),
+        };
+        *slot = Some(value);
+    }
+    Ok(flags)
+}
+
+fn reproduce(args: &[String], table: Table) -> anyhow::Result<()> {
+    let flags = parse_flags(args)?;
+    let root = project_root();
+    let profile = flags.profile.clone().unwrap_or_else(|| "quick".into());
+    // CI's smoke run reuses the dev-profile dependencies its tests built; every other profile
+    // measures, so it runs optimized.
+    let release = profile != "smoke";
+    let mut build = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    build.current_dir(&root).args(["build", "-p", "pomnetf-bench", "--bin", "pomnetf-bench"]);
+    if release {
+        build.arg("--release");
+    }
+    eprintln!("[xtask] building pomnetf-bench ({})", if release { "release" } else { "dev" });
+    let status = build.status().context("running cargo build")?;
+    if !status.success() {
+        bail!("cargo build -p pomnetf-bench failed");
+    }
+    let bin =
+        root.join("target").join(if release { "release" } else { "debug" }).join("pomnetf-bench");
+    let mut run = Command::new(&bin);
+    run.current_dir(&root).args(["--profile", &profile]);
+    for (flag, value) in [
+        ("--scenes", &flags.scenes),
+        ("--methods", &flags.methods),
+        ("--objects-dir", &flags.objects_dir),
+    ] {
+        if let Some(v) = value {
+            run.args([flag, v]);
+        }
+    }
+    if table == Table::Two {
+        run.arg("--train-only");
+        if flags.methods.is_none() {
+            run.args(["--methods", "pom-netf,p-ntfields,ntfields"]);
+        }
+    }
+    eprintln!("[xtask] running {}", bin.display());
+    let out = run
+        .stderr(Stdio::inherit())
+        .output()
+        .with_context(|| format!("running {}", bin.display()))?;
+    if !out.status.success() {
+        bail!("{} failed ({})", bin.display(), out.status);
+    }
+    let record_path = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim().to_string());
+    let text = std::fs::read_to_string(&record_path)
+        .with_context(|| format!("{}", record_path.display()))?;
+    let record: serde_json::Value = serde_json::from_str(&text)
+        .with_context(|| format!("{}: not a pomnetf-bench record", record_path.display()))?;
+    let (md, json, stem) = match table {
+        Table::One => {
+            let (md, json) =
+                tables::table1(&record).with_context(|| format!("{}", record_path.display()))?;
+            (md, json, "table1")
+        }
+        Table::Two => {
+            let (md, json) =
+                tables::table2(&record).with_context(|| format!("{}", record_path.display()))?;
+            (md, json, "table2")
+        }
+    };
+    let json = serde_json::to_string_pretty(&json).context("rendering JSON")?;
+    let dir = root.join("target/pomnetf");
+    for base in [dir.clone(), record_path.parent().map(Path::to_path_buf).unwrap_or(dir.clone())] {
+        write(&base.join(format!("{stem}.md")), &md)?;
+        write(&base.join(format!("{stem}.json")), &json)?;
+    }
+    println!("{md}");
+    eprintln!("[xtask] wrote {}", dir.join(format!("{stem}.{{md,json}}")).display());
+    Ok(())
+}
+
+/// Writes through a temporary file in the same folder, so a reader never sees half a table.
+fn write(path: &Path, text: &str) -> anyhow::Result<()> {
+    let dir = path.parent().context("a file in a folder")?;
+    std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text).with_context(|| format!("{}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("{}", path.display()))
+}
+
 /// The repository root, from this crate's manifest folder (never the current directory).
-#[allow(dead_code, reason = "used by the tidy tests now and by the reproduction commands later")]
 fn project_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .expect("xtask sits in the root")
         .to_path_buf()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flags_parse_with_spaces_or_equals_and_refuse_unknown_ones() {
+        let args: Vec<String> =
+            ["--profile", "smoke", "--scenes=tabletop,cabinet"].map(String::from).to_vec();
+        let f = parse_flags(&args).unwrap();
+        assert_eq!(f.profile.as_deref(), Some("smoke"));
+        assert_eq!(f.scenes.as_deref(), Some("tabletop,cabinet"));
+        assert!(parse_flags(&["--fast".into()]).is_err());
+        assert!(parse_flags(&["--profile".into()]).is_err());
+    }
 }

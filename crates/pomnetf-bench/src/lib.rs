@@ -5,11 +5,18 @@
 //! - [`fixture::trained_field`]: a field trained once into a folder and reused while its inputs
 //!   are unchanged (datasets and checkpoints are cached artefacts).
 //!
-//! Still to come with the reproduction issue: the runner that puts every planner on the same
-//! cases and the same validator, the metrics (Time, Length, SR, training hours) and their JSON
-//! records, which `cargo xtask reproduce-table1` turns into Table I (SPEC.md §8).
+//! - [`profile::Profile`]: the reproduction profiles of `data/profiles/` (`quick`, `smoke`,
+//!   `paper`).
+//! - [`reproduce::run`]: the pipeline behind Tables I and II (reachability, grasps, cases,
+//!   fields, every method on the same cases and the same validator) to one JSON record, which
+//!   the `pomnetf-bench` program writes and `cargo xtask reproduce-table1` renders
+//!   (SPEC.md §8).
+//!
 //! It is the one crate that plugs the neural field into the planners.
 #![warn(missing_docs)]
 
+pub mod baselines;
 pub mod cases;
 pub mod fixture;
+pub mod profile;
+pub mod reproduce;

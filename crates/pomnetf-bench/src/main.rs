@@ -1,0 +1,86 @@
+//! `pomnetf-bench`: runs the reproduction pipeline of a profile and writes its JSON record
+//! (`cargo xtask reproduce-table1` builds and drives it, then renders the tables).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::bail;
+use clap::Parser;
+use pomnetf_bench::profile::{Method, Profile};
+use pomnetf_bench::reproduce::{RunOptions, run};
+
+/// mimalloc, as the `pomnetf` program: candle allocates fresh buffers per op.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
+/// Runs the experiments behind the paper's Tables I and II.
+#[derive(Debug, Parser)]
+#[command(name = "pomnetf-bench", version)]
+struct Cli {
+    /// A profile of `data/profiles` (`quick`, `smoke`, `paper`) or a profile TOML file.
+    #[arg(long, default_value = "quick")]
+    profile: String,
+    /// Only these scenes, comma-separated (default: the profile's).
+    #[arg(long, value_delimiter = ',')]
+    scenes: Option<Vec<String>>,
+    /// Only these methods, comma-separated: pom-netf, p-ntfields, ntfields, rrt-connect, jist.
+    #[arg(long, value_delimiter = ',')]
+    methods: Option<Vec<String>>,
+    /// Read the objects from `<DIR>/<name>.obj` (e.g. `../shared/assets/ycb`), not the
+    /// embedded models.
+    #[arg(long)]
+    objects_dir: Option<PathBuf>,
+    /// Train the field methods' fields only (Table II).
+    #[arg(long)]
+    train_only: bool,
+    /// The output folder (default: `target/pomnetf/<profile>`).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run_cli(&cli) {
+        Ok(path) => {
+            println!("{}", path.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run_cli(cli: &Cli) -> anyhow::Result<PathBuf> {
+    let profile = Profile::resolve(&cli.profile)?;
+    let methods = match &cli.methods {
+        Some(names) => {
+            let mut res = Vec::with_capacity(names.len());
+            for name in names {
+                let Some(m) = Method::parse(name.trim()) else {
+                    bail!(
+                        "--methods {name}: not a method (pom-netf, p-ntfields, ntfields, \
+                         rrt-connect, jist)"
+                    );
+                };
+                res.push(m);
+            }
+            Some(res)
+        }
+        None => None,
+    };
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let out = cli.out.clone().unwrap_or_else(|| root.join("target/pomnetf").join(&profile.name));
+    let opts = RunOptions {
+        profile,
+        scenes: cli.scenes.clone(),
+        methods,
+        out_dir: out.clone(),
+        objects_dir: cli.objects_dir.clone(),
+        train_only: cli.train_only,
+        progress: true,
+    };
+    run(&opts)?;
+    Ok(out.join(if cli.train_only { "training.json" } else { "results.json" }))
+}

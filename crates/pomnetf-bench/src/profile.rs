@@ -1,0 +1,229 @@
+//! Reproduction profiles: the TOML files in `data/profiles/` that size a run of Table I.
+//!
+//! A profile names the scenes, the methods, the seen objects (the fields are trained on them)
+//! and the unseen ones (held out, planned with the same fields), the dataset and training
+//! settings of every field, the test cases and the planners' time limit.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use pomnetf_field::train::{TrainConfig, Variant};
+use pomnetf_geometry::math::Real;
+use pomnetf_geometry::object::builtin_object_names;
+use pomnetf_geometry::{CollisionModel, Object, Split};
+use serde::{Deserialize, Serialize};
+
+/// A method of Table I (its rows).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// POM-NeTF (ours): Eq. 12 plus the Dirichlet energy.
+    PomNetf,
+    /// P-NTFields: the viscosity (Laplacian) term.
+    PNtfields,
+    /// NTFields: Eq. 12 alone.
+    Ntfields,
+    /// RRT-Connect over object poses, then OManip.
+    RrtConnect,
+    /// The JIST-like planner.
+    Jist,
+}
+
+impl Method {
+    /// Every method, in Table I's row order.
+    pub const ALL: [Method; 5] =
+        [Method::PomNetf, Method::PNtfields, Method::Ntfields, Method::RrtConnect, Method::Jist];
+
+    /// The kebab-case name (`pom-netf`, ..., `jist`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::PomNetf => "pom-netf",
+            Method::PNtfields => "p-ntfields",
+            Method::Ntfields => "ntfields",
+            Method::RrtConnect => "rrt-connect",
+            Method::Jist => "jist",
+        }
+    }
+
+    /// The method of a name, if any.
+    pub fn parse(name: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// The field variant of a field method; `None` for the sampling-based ones.
+    pub fn variant(self) -> Option<Variant> {
+        match self {
+            Method::PomNetf => Some(Variant::PomNetf),
+            Method::PNtfields => Some(Variant::PNtfields),
+            Method::Ntfields => Some(Variant::Ntfields),
+            Method::RrtConnect | Method::Jist => None,
+        }
+    }
+}
+
+/// The dataset of each field.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DataSettings {
+    /// Start/goal tuples per seen object.
+    pub tuples_per_object: usize,
+    /// Dataset seed.
+    pub seed: u64,
+}
+
+/// The test cases of each scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSettings {
+    /// Cases per scene.
+    pub per_scene: usize,
+    /// Share of the cases drawn for unseen objects, in [0, 1] (0 when there are none).
+    pub unseen_share: Real,
+    /// Smallest translation between start and goal, meters.
+    pub min_separation: Real,
+    /// Seed of the cases.
+    pub seed: u64,
+}
+
+/// The planners' settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanningSettings {
+    /// Wall-clock limit of one planner call, seconds.
+    pub time_limit_s: Real,
+}
+
+/// A reproduction profile (`data/profiles/<name>.toml`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Profile {
+    /// Its name (`quick`, `smoke`, `paper`).
+    pub name: String,
+    /// Built-in scene names or scene TOML files.
+    pub scenes: Vec<String>,
+    /// The methods to run.
+    pub methods: Vec<Method>,
+    /// The objects the fields are trained on: built-in names, or `seen` / `unseen` / `all`.
+    pub seen_objects: Vec<String>,
+    /// Held-out objects, planned with the same fields (same forms).
+    #[serde(default)]
+    pub unseen_objects: Vec<String>,
+    /// The dataset of each field.
+    pub data: DataSettings,
+    /// The trainer of each field (unset keys take [`TrainConfig::default`]; the variant is the
+    /// method's).
+    #[serde(default)]
+    pub train: TrainConfig,
+    /// The test cases.
+    pub cases: CaseSettings,
+    /// The planners.
+    pub planning: PlanningSettings,
+}
+
+impl Profile {
+    /// The profile in `path`, checked.
+    pub fn load(path: &Path) -> anyhow::Result<Profile> {
+        let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+        let profile: Profile = toml::from_str(&text)
+            .with_context(|| format!("{}: not a reproduction profile", path.display()))?;
+        profile.check().with_context(|| format!("{}", path.display()))?;
+        Ok(profile)
+    }
+
+    /// The built-in profile `name` (`data/profiles/<name>.toml` of this repository) or a path.
+    pub fn resolve(name_or_path: &str) -> anyhow::Result<Profile> {
+        let path = Path::new(name_or_path);
+        if path.extension().is_some() || path.exists() {
+            return Profile::load(path);
+        }
+        let builtin = profiles_dir().join(format!("{name_or_path}.toml"));
+        if !builtin.exists() {
+            bail!("--profile {name_or_path}: no such file and no built-in profile of that name");
+        }
+        Profile::load(&builtin)
+    }
+
+    /// Refuses a profile that cannot run.
+    pub fn check(&self) -> anyhow::Result<()> {
+        if self.scenes.is_empty() {
+            bail!("scenes: at least one scene");
+        }
+        if self.methods.is_empty() {
+            bail!("methods: at least one method");
+        }
+        if self.seen_objects.is_empty() {
+            bail!("seen_objects: at least one object");
+        }
+        if self.data.tuples_per_object == 0 {
+            bail!("data.tuples_per_object: at least 1");
+        }
+        if self.cases.per_scene == 0 {
+            bail!("cases.per_scene: at least 1");
+        }
+        let share = self.cases.unseen_share;
+        if !(0.0..=1.0).contains(&share) {
+            bail!("cases.unseen_share = {share}: must lie in [0, 1]");
+        }
+        let sep = self.cases.min_separation;
+        if !(sep.is_finite() && sep >= 0.0) {
+            bail!("cases.min_separation = {sep}: must be finite and at least 0");
+        }
+        let limit = self.planning.time_limit_s;
+        if !(limit.is_finite() && limit > 0.0) {
+            bail!("planning.time_limit_s = {limit}: must be positive");
+        }
+        if self.train.max_seconds.is_nan() || self.train.max_seconds <= 0.0 || self.train.steps == 0
+        {
+            bail!("train: steps and max_seconds must be positive");
+        }
+        Ok(())
+    }
+
+    /// The trainer of `variant`'s fields.
+    pub fn train_config(&self, variant: Variant) -> TrainConfig {
+        TrainConfig { variant, ..self.train.clone() }
+    }
+}
+
+/// `data/profiles` of this repository.
+pub fn profiles_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data/profiles")
+}
+
+/// The objects a profile names: built-in names, or `seen` / `unseen` / `all`; with `mesh_dir`,
+/// each name is read from `<mesh_dir>/<name>.obj` (the real YCB meshes, convex hull) instead
+/// of its embedded model.
+pub fn resolve_objects(names: &[String], mesh_dir: Option<&Path>) -> anyhow::Result<Vec<Object>> {
+    let mut expanded = Vec::new();
+    for name in names {
+        let split = match name.as_str() {
+            "seen" => Some(Some(Split::Seen)),
+            "unseen" => Some(Some(Split::Unseen)),
+            "all" => Some(None),
+            _ => None,
+        };
+        match split {
+            Some(split) => expanded.extend(
+                builtin_object_names()?
+                    .into_iter()
+                    .filter(|(_, s)| split.is_none_or(|want| *s == want))
+                    .map(|(n, _)| n),
+            ),
+            None => expanded.push(name.clone()),
+        }
+    }
+    expanded
+        .iter()
+        .map(|name| match mesh_dir {
+            Some(dir) => {
+                let path = dir.join(format!("{name}.obj"));
+                Object::from_mesh_file(&path, &CollisionModel::ConvexHull)
+                    .with_context(|| format!("object `{name}` from {}", dir.display()))
+            }
+            None => Object::builtin(name).with_context(|| format!("object `{name}`")),
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,53 @@
+use super::*;
+
+#[test]
+fn the_shipped_profiles_load_and_name_their_file() {
+    for name in ["quick", "smoke", "paper"] {
+        let p = Profile::resolve(name).unwrap();
+        assert_eq!(p.name, name);
+        assert_eq!(p.methods, Method::ALL, "{name} runs every row of Table I");
+        assert_eq!(p.scenes, ["tabletop", "u_tunnel", "cabinet"]);
+        resolve_objects(&p.seen_objects, None).unwrap();
+        resolve_objects(&p.unseen_objects, None).unwrap();
+    }
+    let quick = Profile::resolve("quick").unwrap();
+    assert!(quick.train.max_seconds <= 300.0, "quick trains each field at most 5 minutes");
+    let paper = Profile::resolve("paper").unwrap();
+    assert_eq!(resolve_objects(&paper.seen_objects, None).unwrap().len(), 45);
+    assert_eq!(resolve_objects(&paper.unseen_objects, None).unwrap().len(), 5);
+}
+
+#[test]
+fn bad_profiles_are_refused_naming_the_file_and_field() {
+    let dir = std::env::temp_dir().join(format!("pomnetf-profile-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(profiles_dir().join("smoke.toml")).unwrap();
+    for (from, to, expect) in [
+        ("time_limit_s = 2.0", "time_limit_s = 0.0", "planning.time_limit_s"),
+        ("unseen_share = 0.25", "unseen_share = 1.5", "cases.unseen_share"),
+        ("per_scene = 4", "per_scene = 0", "cases.per_scene"),
+        ("\"jist\"]", "\"jist\", \"prm\"]", "methods"),
+        ("tuples_per_object = 500", "tuples_per_object = \"many\"", "tuples_per_object"),
+    ] {
+        assert!(text.contains(from), "{from}");
+        let path = dir.join("bad.toml");
+        std::fs::write(&path, text.replace(from, to)).unwrap();
+        let err = format!("{:#}", Profile::load(&path).unwrap_err());
+        assert!(err.contains("bad.toml") && err.contains(expect), "{err}");
+    }
+    let err = format!("{:#}", Profile::resolve("no-such-profile").unwrap_err());
+    assert!(err.contains("no-such-profile"), "{err}");
+    let err = format!("{:#}", resolve_objects(&["999_nothing".into()], None).unwrap_err());
+    assert!(err.contains("999_nothing"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn methods_parse_their_names() {
+    for m in Method::ALL {
+        assert_eq!(Method::parse(m.name()), Some(m));
+        assert_eq!(serde_json::to_value(m).unwrap(), m.name());
+    }
+    assert_eq!(Method::parse("prm"), None);
+    assert!(Method::PomNetf.variant().is_some() && Method::Jist.variant().is_none());
+}

@@ -1,0 +1,536 @@
+//! The pipeline behind Table I and Table II: per scene, the reachability map, the grasps, the
+//! test cases, one field per field method, then every method on the same cases with the same
+//! validator; the metrics and the training times to one JSON record.
+//!
+//! Every stage leaves an artefact under the output folder and reuses it while its inputs are
+//! unchanged: `cases/<scene>.json`, `fields/<scene>-<method>/` (a checkpoint and its dataset;
+//! an unfinished one resumes), `results/<scene>-<method>.json`. An interrupted run loses at most
+//! the stage it was in.
+//!
+//! Metrics as the paper (SPEC.md §8): Time is the wall time of a planner call to a feasible
+//! plan (object path, OManip, smoothing; our independent validation is timed apart), Length the
+//! object's total translation along the plan, SR the share of cases whose plan passed the
+//! shared validator. Times are measured one query at a time on one thread.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+use pomnetf_field::checkpoint;
+use pomnetf_field::eval::FieldEvaluator;
+use pomnetf_geometry::dataset::{self, DatasetConfig};
+use pomnetf_geometry::math::Real;
+use pomnetf_geometry::sample::PairSamplerConfig;
+use pomnetf_geometry::{Object, Reachability, Scene};
+use pomnetf_kinematics::Robot;
+use pomnetf_kinematics::grasp::{Grasp, GraspConfig, Gripper, cached_grasps};
+use pomnetf_kinematics::reach::{ReachConfig, ReachMap};
+use pomnetf_plan::{FieldPlanner, FieldPlannerConfig, Limits, PlanOutcome, Planner, Problem};
+use serde::{Deserialize, Serialize};
+
+use crate::cases::{Query, random_queries};
+use crate::fixture::trained_field;
+use crate::profile::{Method, Profile, resolve_objects};
+
+/// The `schema` of [`Results`] this build writes.
+pub const RESULTS_SCHEMA: u32 = 1;
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// The profile.
+    pub profile: Profile,
+    /// Only these scenes (default: the profile's).
+    pub scenes: Option<Vec<String>>,
+    /// Only these methods (default: the profile's).
+    pub methods: Option<Vec<Method>>,
+    /// The output folder (artefacts and `results.json`).
+    pub out_dir: PathBuf,
+    /// Read the objects from `<dir>/<name>.obj` instead of the embedded models.
+    pub objects_dir: Option<PathBuf>,
+    /// Train the fields only (Table II), plan nothing.
+    pub train_only: bool,
+    /// Progress bars on stderr.
+    pub progress: bool,
+}
+
+/// One run's record: what `reproduce-table1` and `reproduce-table2` render.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Results {
+    /// [`RESULTS_SCHEMA`].
+    pub schema: u32,
+    /// The profile's name.
+    pub profile: String,
+    /// The machine, in words (threads, OS, architecture).
+    pub machine: String,
+    /// Wall seconds of this run (reused artefacts cost nothing).
+    pub wall_seconds: f64,
+    /// One entry per scene, in the profile's order.
+    pub scenes: Vec<SceneResults>,
+}
+
+/// The results of one scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SceneResults {
+    /// The scene's name.
+    pub scene: String,
+    /// Test cases (seen and unseen objects).
+    pub cases: usize,
+    /// Of which for unseen objects.
+    pub unseen_cases: usize,
+    /// The training of each field method's field.
+    pub training: Vec<TrainingRecord>,
+    /// The methods' results, in the profile's order (empty with `train_only`).
+    pub methods: Vec<MethodResults>,
+}
+
+/// The training of one field.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrainingRecord {
+    /// The field method.
+    pub method: Method,
+    /// Training wall seconds (all sessions of a resumed training).
+    pub seconds: f64,
+    /// Optimizer steps.
+    pub steps: usize,
+    /// Whether the checkpoint was reused rather than trained in this run.
+    pub reused: bool,
+    /// The checkpoint folder.
+    pub checkpoint: PathBuf,
+}
+
+/// One method over a scene's cases.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MethodResults {
+    /// The method.
+    pub method: Method,
+    /// Whether the records were reused from an earlier run.
+    pub reused: bool,
+    /// The summary.
+    pub summary: Summary,
+    /// One record per case, in case order.
+    pub records: Vec<CaseRecord>,
+}
+
+/// Mean, standard deviation and count of Time and Length over the solved cases, and SR.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Cases run.
+    pub cases: usize,
+    /// Cases solved (plan passed the validator).
+    pub solved: usize,
+    /// SR, percent of `cases`.
+    pub success_percent: Real,
+    /// SR over the seen objects' cases, percent (`None` without such cases).
+    pub seen_success_percent: Option<Real>,
+    /// SR over the unseen objects' cases, percent.
+    pub unseen_success_percent: Option<Real>,
+    /// Mean planning seconds of the solved cases.
+    pub time_mean_s: Option<Real>,
+    /// Their standard deviation.
+    pub time_std_s: Option<Real>,
+    /// Mean object translation of the solved plans, m.
+    pub length_mean_m: Option<Real>,
+    /// Its standard deviation.
+    pub length_std_m: Option<Real>,
+    /// Median planning seconds of the solved cases.
+    pub time_median_s: Option<Real>,
+    /// Solved plans with at least one regrasp.
+    pub with_regrasp: usize,
+}
+
+/// One case's outcome.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseRecord {
+    /// Index into the scene's cases.
+    pub case: usize,
+    /// The object's name.
+    pub object: String,
+    /// Whether the object is one the fields were trained on.
+    pub seen: bool,
+    /// Whether the plan passed the validator.
+    pub solved: bool,
+    /// Planning seconds (the planner call without the validation).
+    pub time_s: Real,
+    /// Validation seconds.
+    pub validation_s: Real,
+    /// Object translation along the plan, m (0 when unsolved).
+    pub length_m: Real,
+    /// Grasp changes.
+    pub regrasps: usize,
+    /// Why it failed (the failure reason's kind), when it did.
+    pub failure: Option<String>,
+}
+
+/// A scene's test cases as stored in `cases/<scene>.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseFile {
+    /// The scene's name.
+    pub scene: String,
+    /// `Scene::digest` of the scene.
+    pub scene_digest: String,
+    /// The reachability the poses were checked with ([`Reachability::identity`]).
+    pub reachability: String,
+    /// Object names (index order of `Query::object`) with their digests and whether seen.
+    pub objects: Vec<CaseObject>,
+    /// The settings they were drawn with.
+    pub settings: crate::profile::CaseSettings,
+    /// The cases.
+    pub queries: Vec<Query>,
+}
+
+/// An object of a case file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseObject {
+    /// Its name.
+    pub name: String,
+    /// `Object::digest`.
+    pub digest: String,
+    /// Whether the fields are trained on it.
+    pub seen: bool,
+}
+
+/// The key of a stored method result: it is reused only when all of this is unchanged.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct ResultKey {
+    cases: CaseFile,
+    method: Method,
+    /// The field's checkpoint (step and training seconds), for field methods.
+    field: Option<(usize, f64)>,
+    time_limit_s: Real,
+    generator: String,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct StoredResult {
+    key: ResultKey,
+    records: Vec<CaseRecord>,
+}
+
+/// Runs the pipeline and writes `<out>/results.json`; returns the results.
+pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
+    let started = Instant::now();
+    let profile = &opts.profile;
+    let scenes = opts.scenes.clone().unwrap_or_else(|| profile.scenes.clone());
+    let methods = opts.methods.clone().unwrap_or_else(|| profile.methods.clone());
+    let seen = resolve_objects(&profile.seen_objects, opts.objects_dir.as_deref())?;
+    let unseen = resolve_objects(&profile.unseen_objects, opts.objects_dir.as_deref())?;
+    let robot = Robot::panda();
+    let cache = opts.out_dir.join("cache");
+    let gripper = Gripper::panda();
+    let objects: Vec<&Object> = seen.iter().chain(&unseen).collect();
+    let grasps: Vec<Vec<Grasp>> = objects
+        .iter()
+        .map(|o| {
+            cached_grasps(&cache.join("grasps"), o, &gripper, &GraspConfig::default(), 0)
+                .map(|c| c.grasps)
+                .with_context(|| format!("grasps of `{}`", o.name))
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let mut res = Results {
+        schema: RESULTS_SCHEMA,
+        profile: profile.name.clone(),
+        machine: machine(),
+        wall_seconds: 0.0,
+        scenes: Vec::new(),
+    };
+    for scene_name in &scenes {
+        let scene = Scene::resolve(scene_name).with_context(|| format!("scene `{scene_name}`"))?;
+        stage(opts, &format!("{}: reachability map", scene.name));
+        let (reach, _) = ReachMap::load_or_build(
+            &robot,
+            &scene,
+            &ReachConfig::default(),
+            &cache.join("reach"),
+            opts.progress,
+        )?;
+        let cases = case_file(opts, &scene, &seen, &unseen, &reach)?;
+        let mut scene_res = SceneResults {
+            scene: scene.name.clone(),
+            cases: cases.queries.len(),
+            unseen_cases: cases.queries.iter().filter(|q| !cases.objects[q.object].seen).count(),
+            training: Vec::new(),
+            methods: Vec::new(),
+        };
+        let data_cfg = DatasetConfig {
+            tuples_per_object: profile.data.tuples_per_object,
+            seed: profile.data.seed,
+            sampler: PairSamplerConfig::default(),
+        };
+        for &method in &methods {
+            let Some(variant) = method.variant() else { continue };
+            stage(opts, &format!("{}: training the {} field", scene.name, method.name()));
+            let dir = field_dir(&opts.out_dir, &scene, method);
+            let trained = trained_field(
+                &scene,
+                &seen,
+                &reach,
+                &data_cfg,
+                &profile.train_config(variant),
+                &dir,
+                opts.progress,
+            )?;
+            let meta = checkpoint::read_meta(&dir)?;
+            scene_res.training.push(TrainingRecord {
+                method,
+                seconds: meta.train_seconds,
+                steps: meta.step,
+                reused: trained.report.is_none(),
+                checkpoint: dir,
+            });
+        }
+        if !opts.train_only {
+            for &method in &methods {
+                stage(opts, &format!("{}: planning with {}", scene.name, method.name()));
+                let m =
+                    run_method(opts, &scene, &robot, &reach, &objects, &grasps, &cases, method)?;
+                scene_res.methods.push(m);
+            }
+        }
+        res.scenes.push(scene_res);
+    }
+    res.wall_seconds = started.elapsed().as_secs_f64();
+    let path = opts.out_dir.join(if opts.train_only { "training.json" } else { "results.json" });
+    let text = serde_json::to_string_pretty(&res).expect("results serialize");
+    dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
+    Ok(res)
+}
+
+fn stage(opts: &RunOptions, what: &str) {
+    if opts.progress {
+        eprintln!("[{}] {what}", opts.profile.name);
+    }
+}
+
+fn field_dir(out: &Path, scene: &Scene, method: Method) -> PathBuf {
+    out.join("fields").join(format!("{}-{}", scene.name, method.name()))
+}
+
+/// The machine, in words.
+pub fn machine() -> String {
+    let threads = std::thread::available_parallelism().map_or(1, usize::from);
+    format!("{threads} threads, {} {}", std::env::consts::OS, std::env::consts::ARCH)
+}
+
+/// The scene's cases: the stored ones when drawn from the same inputs, else drawn and stored.
+fn case_file(
+    opts: &RunOptions,
+    scene: &Scene,
+    seen: &[Object],
+    unseen: &[Object],
+    reach: &dyn Reachability,
+) -> anyhow::Result<CaseFile> {
+    let settings = opts.profile.cases.clone();
+    let objects: Vec<CaseObject> = seen
+        .iter()
+        .map(|o| (o, true))
+        .chain(unseen.iter().map(|o| (o, false)))
+        .map(|(o, seen)| CaseObject { name: o.name.clone(), digest: o.digest(), seen })
+        .collect();
+    let want = |queries| CaseFile {
+        scene: scene.name.clone(),
+        scene_digest: scene.digest(),
+        reachability: reach.identity(),
+        objects: objects.clone(),
+        settings: settings.clone(),
+        queries,
+    };
+    let path = opts.out_dir.join("cases").join(format!("{}.json", scene.name));
+    if let Some(stored) = std::fs::read(&path)
+        .ok()
+        .and_then(|bytes| serde_json::from_slice::<CaseFile>(&bytes).ok())
+        .filter(|c| *c == want(c.queries.clone()))
+    {
+        return Ok(stored);
+    }
+    let n_unseen = if unseen.is_empty() {
+        0
+    } else {
+        (settings.per_scene as Real * settings.unseen_share).round() as usize
+    };
+    let n_seen = settings.per_scene - n_unseen;
+    let mut queries =
+        random_queries(scene, seen, reach, n_seen, settings.seed, settings.min_separation);
+    queries.extend(
+        random_queries(
+            scene,
+            unseen,
+            reach,
+            n_unseen,
+            settings.seed ^ 0x5eed,
+            settings.min_separation,
+        )
+        .into_iter()
+        .map(|q| Query { object: q.object + seen.len(), ..q }),
+    );
+    let cases = want(queries);
+    let text = serde_json::to_string_pretty(&cases).expect("cases serialize");
+    std::fs::create_dir_all(path.parent().expect("a folder"))
+        .with_context(|| format!("{}", path.display()))?;
+    dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
+    Ok(cases)
+}
+
+/// One method on every case of a scene (the stored records when their inputs are unchanged).
+#[allow(clippy::too_many_arguments, reason = "the pipeline's state, passed down once")]
+fn run_method(
+    opts: &RunOptions,
+    scene: &Scene,
+    robot: &Robot,
+    reach: &ReachMap,
+    objects: &[&Object],
+    grasps: &[Vec<Grasp>],
+    cases: &CaseFile,
+    method: Method,
+) -> anyhow::Result<MethodResults> {
+    let time_limit_s = opts.profile.planning.time_limit_s;
+    let dir = field_dir(&opts.out_dir, scene, method);
+    let field = match method.variant() {
+        Some(_) => {
+            let meta = checkpoint::read_meta(&dir)?;
+            Some((meta.step, meta.train_seconds))
+        }
+        None => None,
+    };
+    let key = ResultKey {
+        cases: cases.clone(),
+        method,
+        field,
+        time_limit_s,
+        generator: format!("pomnetf-bench {}", env!("CARGO_PKG_VERSION")),
+    };
+    let path = opts.out_dir.join("results").join(format!("{}-{}.json", scene.name, method.name()));
+    if let Some(stored) = std::fs::read(&path)
+        .ok()
+        .and_then(|bytes| serde_json::from_slice::<StoredResult>(&bytes).ok())
+        .filter(|s| s.key == key)
+    {
+        let summary = summarize(&stored.records);
+        return Ok(MethodResults { method, reused: true, summary, records: stored.records });
+    }
+    let evaluator = match method.variant() {
+        Some(_) => Some(FieldEvaluator::load(&dir)?),
+        None => None,
+    };
+    let fields = match &evaluator {
+        Some(e) => objects.iter().map(|o| e.bind(o.cloud())).collect::<Result<Vec<_>, _>>()?,
+        None => Vec::new(),
+    };
+    let planners: Vec<Box<dyn Planner + '_>> = match method.variant() {
+        Some(_) => fields
+            .iter()
+            .map(|f| {
+                let p = FieldPlanner::new(method.name(), f, FieldPlannerConfig::default())?;
+                Ok(Box::new(p) as Box<dyn Planner>)
+            })
+            .collect::<anyhow::Result<_>>()?,
+        None => objects
+            .iter()
+            .map(|_| crate::baselines::planner(method, opts.profile.cases.seed))
+            .collect::<anyhow::Result<_>>()?,
+    };
+    let bar = if opts.progress {
+        ProgressBar::new(cases.queries.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{elapsed_precise}] {wide_bar} {pos}/{len} cases")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message(format!("{} {}", scene.name, method.name()));
+    let mut records = Vec::with_capacity(cases.queries.len());
+    for (i, q) in cases.queries.iter().enumerate() {
+        let object = objects[q.object];
+        let planner = &planners[q.object];
+        let problem = Problem::new(scene, object, robot, &grasps[q.object], q.start, q.goal)?
+            .with_reachability(reach)
+            .with_limits(Limits { time_s: time_limit_s })?;
+        records.push(record(i, object, cases.objects[q.object].seen, planner.plan(&problem)?));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let stored = StoredResult { key, records };
+    std::fs::create_dir_all(path.parent().expect("a folder"))
+        .with_context(|| format!("{}", path.display()))?;
+    let text = serde_json::to_string(&stored).expect("records serialize");
+    dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
+    let summary = summarize(&stored.records);
+    Ok(MethodResults { method, reused: false, summary, records: stored.records })
+}
+
+fn record(case: usize, object: &Object, seen: bool, outcome: PlanOutcome) -> CaseRecord {
+    let stats = outcome.stats();
+    let t = stats.timings;
+    let time_s = (t.total_s - t.validation_s).max(0.0);
+    let (solved, length_m, regrasps, failure) = match &outcome {
+        PlanOutcome::Solved(plan) => {
+            (true, plan.stats.object_translation, plan.regrasps.len(), None)
+        }
+        PlanOutcome::Failed(f) => {
+            let kind = serde_json::to_value(&f.reason)
+                .ok()
+                .and_then(|v| v.get("kind").and_then(|k| k.as_str().map(String::from)))
+                .unwrap_or_else(|| "failed".into());
+            (false, 0.0, 0, Some(kind))
+        }
+    };
+    CaseRecord {
+        case,
+        object: object.name.clone(),
+        seen,
+        solved,
+        time_s,
+        validation_s: t.validation_s,
+        length_m,
+        regrasps,
+        failure,
+    }
+}
+
+/// The summary of a method's records.
+pub fn summarize(records: &[CaseRecord]) -> Summary {
+    let solved: Vec<&CaseRecord> = records.iter().filter(|r| r.solved).collect();
+    let pct = |n: usize, d: usize| (d > 0).then(|| 100.0 * n as Real / d as Real);
+    let share = |seen: bool| {
+        let of: Vec<_> = records.iter().filter(|r| r.seen == seen).collect();
+        pct(of.iter().filter(|r| r.solved).count(), of.len())
+    };
+    let times: Vec<Real> = solved.iter().map(|r| r.time_s).collect();
+    let lengths: Vec<Real> = solved.iter().map(|r| r.length_m).collect();
+    let (time_mean_s, time_std_s) = mean_std(&times);
+    let (length_mean_m, length_std_m) = mean_std(&lengths);
+    Summary {
+        cases: records.len(),
+        solved: solved.len(),
+        success_percent: pct(solved.len(), records.len()).unwrap_or(0.0),
+        seen_success_percent: share(true),
+        unseen_success_percent: share(false),
+        time_mean_s,
+        time_std_s,
+        length_mean_m,
+        length_std_m,
+        time_median_s: median(&times),
+        with_regrasp: solved.iter().filter(|r| r.regrasps > 0).count(),
+    }
+}
+
+fn mean_std(v: &[Real]) -> (Option<Real>, Option<Real>) {
+    if v.is_empty() {
+        return (None, None);
+    }
+    let n = v.len() as Real;
+    let mean = v.iter().sum::<Real>() / n;
+    let var = v.iter().map(|x| (x - mean).powi(2)).sum::<Real>() / n;
+    (Some(mean), Some(var.sqrt()))
+}
+
+fn median(v: &[Real]) -> Option<Real> {
+    let mut s = v.to_vec();
+    s.sort_by(Real::total_cmp);
+    s.get(s.len() / 2).copied()
+}
+
+#[cfg(test)]
+mod tests;

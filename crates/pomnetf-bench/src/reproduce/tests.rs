@@ -1,0 +1,70 @@
+use super::*;
+
+fn rec(case: usize, seen: bool, solved: bool, time_s: Real, length_m: Real) -> CaseRecord {
+    CaseRecord {
+        case,
+        object: "o".into(),
+        seen,
+        solved,
+        time_s,
+        validation_s: 0.01,
+        length_m,
+        regrasps: usize::from(case == 0),
+        failure: (!solved).then(|| "no-arm-motion".into()),
+    }
+}
+
+#[test]
+fn summaries_count_only_solved_cases_for_time_and_length() {
+    let records = [
+        rec(0, true, true, 0.1, 1.0),
+        rec(1, true, true, 0.3, 2.0),
+        rec(2, true, false, 9.0, 0.0),
+        rec(3, false, false, 9.0, 0.0),
+    ];
+    let s = summarize(&records);
+    assert_eq!((s.cases, s.solved, s.with_regrasp), (4, 2, 1));
+    assert!((s.success_percent - 50.0).abs() < 1e-12);
+    assert!((s.seen_success_percent.unwrap() - 200.0 / 3.0).abs() < 1e-9);
+    assert_eq!(s.unseen_success_percent, Some(0.0));
+    assert!((s.time_mean_s.unwrap() - 0.2).abs() < 1e-12);
+    assert!((s.time_std_s.unwrap() - 0.1).abs() < 1e-12);
+    assert!((s.length_mean_m.unwrap() - 1.5).abs() < 1e-12);
+    assert!((s.length_std_m.unwrap() - 0.5).abs() < 1e-12);
+    let none = summarize(&[]);
+    assert_eq!((none.cases, none.success_percent, none.time_mean_s), (0, 0.0, None));
+    assert_eq!(none.seen_success_percent, None);
+}
+
+#[test]
+fn cases_are_stored_reused_and_redrawn_when_their_inputs_change() {
+    let dir = std::env::temp_dir().join(format!("pomnetf-cases-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    let mut profile = Profile::resolve("smoke").unwrap();
+    profile.cases.per_scene = 4;
+    let opts = RunOptions {
+        profile,
+        scenes: None,
+        methods: None,
+        out_dir: dir.clone(),
+        objects_dir: None,
+        train_only: false,
+        progress: false,
+    };
+    let scene = Scene::builtin("tabletop").unwrap();
+    let seen = vec![Object::builtin("061_foam_brick").unwrap()];
+    let unseen = vec![Object::builtin("004_sugar_box").unwrap()];
+    let reach = pomnetf_geometry::AlwaysReachable;
+    let a = case_file(&opts, &scene, &seen, &unseen, &reach).unwrap();
+    assert_eq!(a.queries.len(), 4);
+    assert_eq!(a.queries.iter().filter(|q| !a.objects[q.object].seen).count(), 1);
+    let path = dir.join("cases/tabletop.json");
+    let written = std::fs::metadata(&path).unwrap().modified().unwrap();
+    assert_eq!(case_file(&opts, &scene, &seen, &unseen, &reach).unwrap(), a);
+    assert_eq!(std::fs::metadata(&path).unwrap().modified().unwrap(), written, "reused");
+    let mut other = opts.clone();
+    other.profile.cases.seed += 1;
+    let b = case_file(&other, &scene, &seen, &unseen, &reach).unwrap();
+    assert_ne!(a.queries, b.queries, "another seed draws other cases");
+    std::fs::remove_dir_all(&dir).ok();
+}

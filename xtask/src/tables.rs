@@ -1,0 +1,248 @@
+//! Tables I and II from a `pomnetf-bench` record, with the paper's figures beside ours.
+
+use std::fmt::Write as _;
+
+use anyhow::{Context, bail};
+use serde::Serialize;
+use serde_json::Value;
+
+/// The scenes of the paper's tables: our name, the paper's column title.
+pub(crate) const SCENES: [(&str, &str); 3] =
+    [("tabletop", "Table w/ obs"), ("u_tunnel", "U-shaped Tunnel"), ("cabinet", "Cabinet")];
+
+/// The rows: our method name, the paper's row title.
+pub(crate) const METHODS: [(&str, &str); 5] = [
+    ("pom-netf", "Ours"),
+    ("p-ntfields", "P-NTFields"),
+    ("ntfields", "NTFields"),
+    ("rrt-connect", "RRT-Connect"),
+    ("jist", "JIST-Based"),
+];
+
+/// One cell group of the paper's Table I: Time (s) mean, std; Length (m) mean, std; SR (%).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub(crate) struct PaperCell {
+    /// Time mean, s.
+    pub(crate) time: f64,
+    /// Time std, s.
+    pub(crate) time_std: f64,
+    /// Length mean, m.
+    pub(crate) length: f64,
+    /// Length std, m.
+    pub(crate) length_std: f64,
+    /// SR, percent.
+    pub(crate) sr: f64,
+}
+
+const fn cell(time: f64, time_std: f64, length: f64, length_std: f64, sr: f64) -> PaperCell {
+    PaperCell { time, time_std, length, length_std, sr }
+}
+
+/// The paper's Table I, rows as [`METHODS`], columns as [`SCENES`].
+pub(crate) const PAPER_TABLE1: [[PaperCell; 3]; 5] = [
+    [
+        cell(0.065, 0.009, 1.153, 0.121, 98.8),
+        cell(0.065, 0.053, 1.704, 1.683, 94.4),
+        cell(0.048, 0.014, 0.819, 0.227, 98.8),
+    ],
+    [
+        cell(0.066, 0.008, 1.144, 0.115, 98.4),
+        cell(0.067, 0.024, 1.789, 1.712, 94.2),
+        cell(0.052, 0.015, 0.831, 0.227, 99.2),
+    ],
+    [
+        cell(0.074, 0.012, 1.196, 0.124, 96.8),
+        cell(0.074, 0.095, 1.811, 2.046, 87.6),
+        cell(0.062, 0.018, 0.913, 0.308, 99.2),
+    ],
+    [
+        cell(0.340, 0.720, 2.961, 1.813, 98.4),
+        cell(0.821, 3.121, 3.537, 3.213, 92.0),
+        cell(0.153, 0.170, 1.420, 0.408, 97.2),
+    ],
+    [
+        cell(0.530, 0.944, 3.360, 1.945, 100.0),
+        cell(1.206, 4.186, 3.819, 3.452, 97.2),
+        cell(0.235, 2.947, 1.503, 0.546, 100.0),
+    ],
+];
+
+/// The paper's Table II: training hours, rows pom-netf, p-ntfields, ntfields; columns as
+/// [`SCENES`].
+pub(crate) const PAPER_TABLE2: [[f64; 3]; 3] =
+    [[1.29, 1.33, 1.38], [2.73, 2.59, 2.96], [1.30, 1.31, 1.34]];
+
+fn scene_index(name: &str) -> Option<usize> {
+    SCENES.iter().position(|(s, _)| *s == name)
+}
+
+fn method_index(name: &str) -> Option<usize> {
+    METHODS.iter().position(|(m, _)| *m == name)
+}
+
+fn num(v: &Value, key: &str) -> Option<f64> {
+    v.get(key).and_then(Value::as_f64)
+}
+
+fn pm(mean: Option<f64>, std: Option<f64>, digits: usize) -> String {
+    match (mean, std) {
+        (Some(m), Some(s)) => format!("{m:.digits$} ± {s:.digits$}"),
+        _ => "–".into(),
+    }
+}
+
+/// Table I as Markdown and as JSON (ours and the paper's per method and scene); checks the
+/// record's structure and sanity bounds on the way (every method of the record present in
+/// every scene, SR in [0, 100], times and lengths of solved plans positive and finite).
+pub(crate) fn table1(results: &Value) -> anyhow::Result<(String, Value)> {
+    let scenes = results.get("scenes").and_then(Value::as_array).context("no `scenes`")?;
+    if scenes.is_empty() {
+        bail!("the record has no scenes");
+    }
+    let mut methods: Vec<String> = Vec::new();
+    for s in scenes {
+        for m in s.get("methods").and_then(Value::as_array).context("a scene without `methods`")? {
+            let name = m.get("method").and_then(Value::as_str).context("a method without name")?;
+            if !methods.iter().any(|x| x == name) {
+                methods.push(name.to_string());
+            }
+        }
+    }
+    methods.sort_by_key(|m| method_index(m).unwrap_or(usize::MAX));
+    let mut md = String::new();
+    let profile = results.get("profile").and_then(Value::as_str).unwrap_or("?");
+    let machine = results.get("machine").and_then(Value::as_str).unwrap_or("?");
+    writeln!(md, "## Table I ({profile} profile, {machine})\n").ok();
+    let mut header = "| Method |".to_string();
+    let mut rule = "|---|".to_string();
+    for s in scenes {
+        let name = s.get("scene").and_then(Value::as_str).unwrap_or("?");
+        let title = scene_index(name).map_or(name, |i| SCENES[i].1);
+        let cases = s.get("cases").and_then(Value::as_u64).unwrap_or(0);
+        write!(header, " {title} ({cases} cases): Time (s) | Length (m) | SR (%) |").ok();
+        rule.push_str("---|---|---|");
+    }
+    writeln!(md, "{header}\n{rule}").ok();
+    let mut json_rows = Vec::new();
+    for method in &methods {
+        let row_title = method_index(method).map_or(method.as_str(), |i| METHODS[i].1);
+        let mut line = format!("| {row_title} |");
+        let mut json_cells = Vec::new();
+        for s in scenes {
+            let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
+            let m = s
+                .get("methods")
+                .and_then(Value::as_array)
+                .and_then(|ms| {
+                    ms.iter().find(|m| m.get("method").and_then(Value::as_str) == Some(method))
+                })
+                .with_context(|| format!("{scene}: no results for {method}"))?;
+            let sum = m.get("summary").with_context(|| format!("{scene} {method}: no summary"))?;
+            let sr = num(sum, "success_percent")
+                .with_context(|| format!("{scene} {method}: no success_percent"))?;
+            if !(0.0..=100.0).contains(&sr) {
+                bail!("{scene} {method}: SR {sr} outside [0, 100]");
+            }
+            let solved = sum.get("solved").and_then(Value::as_u64).unwrap_or(0);
+            for key in ["time_mean_s", "length_mean_m"] {
+                match num(sum, key) {
+                    Some(v) if !(v.is_finite() && v > 0.0) => {
+                        bail!("{scene} {method}: {key} = {v} is not positive")
+                    }
+                    None if solved > 0 => bail!("{scene} {method}: {key} missing"),
+                    _ => {}
+                }
+            }
+            let paper = match (method_index(method), scene_index(scene)) {
+                (Some(r), Some(c)) => Some(PAPER_TABLE1[r][c]),
+                _ => None,
+            };
+            let ours_t = pm(num(sum, "time_mean_s"), num(sum, "time_std_s"), 3);
+            let ours_l = pm(num(sum, "length_mean_m"), num(sum, "length_std_m"), 3);
+            let (pt, pl, psr) = match paper {
+                Some(p) => (
+                    format!(" [{:.3} ± {:.3}]", p.time, p.time_std),
+                    format!(" [{:.3} ± {:.3}]", p.length, p.length_std),
+                    format!(" [{:.1}]", p.sr),
+                ),
+                None => (String::new(), String::new(), String::new()),
+            };
+            write!(line, " {ours_t}{pt} | {ours_l}{pl} | {sr:.1}{psr} |").ok();
+            json_cells.push(serde_json::json!({
+                "scene": scene,
+                "ours": sum,
+                "paper": paper,
+            }));
+        }
+        writeln!(md, "{line}").ok();
+        json_rows
+            .push(serde_json::json!({ "method": method, "row": row_title, "scenes": json_cells }));
+    }
+    writeln!(
+        md,
+        "\nOurs first, the paper's in brackets (RTX 3090 with a 16-thread i7). Time and Length \
+         are mean ± std over the solved cases; SR over all cases, seen and unseen objects."
+    )
+    .ok();
+    let wall = num(results, "wall_seconds").unwrap_or(0.0);
+    writeln!(md, "This run took {:.1} min (reused artefacts cost nothing).", wall / 60.0).ok();
+    let json = serde_json::json!({
+        "profile": profile,
+        "machine": machine,
+        "wall_seconds": wall,
+        "rows": json_rows,
+    });
+    Ok((md, json))
+}
+
+/// Table II (training hours per field method and scene) as Markdown and JSON.
+pub(crate) fn table2(results: &Value) -> anyhow::Result<(String, Value)> {
+    let scenes = results.get("scenes").and_then(Value::as_array).context("no `scenes`")?;
+    let profile = results.get("profile").and_then(Value::as_str).unwrap_or("?");
+    let machine = results.get("machine").and_then(Value::as_str).unwrap_or("?");
+    let mut md = format!("## Table II: training time, hours ({profile} profile, {machine})\n\n");
+    let mut header = "| Method |".to_string();
+    let mut rule = "|---|".to_string();
+    for s in scenes {
+        let name = s.get("scene").and_then(Value::as_str).unwrap_or("?");
+        write!(header, " {} |", scene_index(name).map_or(name, |i| SCENES[i].1)).ok();
+        rule.push_str("---|");
+    }
+    writeln!(md, "{header}\n{rule}").ok();
+    let mut rows = Vec::new();
+    for (r, (method, title)) in METHODS.iter().take(3).enumerate() {
+        let mut line = format!("| {title} |");
+        let mut cells = Vec::new();
+        let mut any = false;
+        for s in scenes {
+            let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
+            let rec = s.get("training").and_then(Value::as_array).and_then(|t| {
+                t.iter().find(|x| x.get("method").and_then(Value::as_str) == Some(method))
+            });
+            let paper = scene_index(scene).map(|c| PAPER_TABLE2[r][c]);
+            let paper_text = paper.map_or(String::new(), |p| format!(" [{p:.2}]"));
+            match rec.and_then(|x| num(x, "seconds")) {
+                Some(sec) => {
+                    any = true;
+                    let steps = rec.and_then(|x| x.get("steps")).and_then(Value::as_u64);
+                    write!(line, " {:.3}{paper_text} |", sec / 3600.0).ok();
+                    cells.push(serde_json::json!({
+                        "scene": scene, "hours": sec / 3600.0, "steps": steps, "paper_hours": paper,
+                    }));
+                }
+                None => {
+                    write!(line, " –{paper_text} |").ok();
+                }
+            }
+        }
+        if any {
+            writeln!(md, "{line}").ok();
+            rows.push(serde_json::json!({ "method": method, "row": title, "scenes": cells }));
+        }
+    }
+    writeln!(md, "\nOurs first (2 CPU cores here), the paper's in brackets (RTX 3090).").ok();
+    Ok((md, serde_json::json!({ "profile": profile, "machine": machine, "rows": rows })))
+}
+
+#[cfg(test)]
+mod tests;
