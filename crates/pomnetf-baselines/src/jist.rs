@@ -48,11 +48,11 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
-use crate::finish::Tail;
 use crate::navigation::{NavigationConfig, NavigationFunction};
 use crate::nn::PoseTree;
-use crate::rrt_connect::{deadline_after, invalid};
+use crate::rrt_connect::invalid;
 use crate::space::ObjectSpace;
+use pomnetf_plan::{PlanTail, deadline_after};
 
 /// The JIST-like planner.
 #[derive(Debug, Clone)]
@@ -199,20 +199,17 @@ impl Planner for Jist {
         let cfg = &self.cfg;
         let started = Instant::now();
         let deadline = deadline_after(started, problem.limits().time_s);
-        let tail = Tail {
+        let tail = PlanTail {
             name: self.name(),
             smoothing: cfg.smoothing,
             rmp: &cfg.rmp,
             validation: &cfg.validation,
             started,
         };
+        if let Some(refused) = tail.refuse(problem) {
+            return Ok(refused);
+        }
         let mut stats = PlanStats::default();
-        if problem.grasps().is_empty() {
-            return Ok(tail.fail(FailureReason::NoGrasps, stats));
-        }
-        if let Some(reason) = problem.unreachable_end() {
-            return Ok(tail.fail(reason, stats));
-        }
         let (scene, object) = (problem.scene(), problem.object());
         let nav_started = Instant::now();
         let (start, goal) = (problem.start(), problem.goal());

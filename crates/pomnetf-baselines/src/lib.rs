@@ -5,7 +5,6 @@
     reason = "the Planner trait returns pomnetf_plan::Error unboxed; its constructors do the same"
 )]
 
-mod finish;
 pub mod jist;
 pub mod navigation;
 

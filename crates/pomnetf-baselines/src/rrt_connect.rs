@@ -38,9 +38,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
-use crate::finish::Tail;
 use crate::nn::PoseTree;
 use crate::space::ObjectSpace;
+use pomnetf_plan::{PlanTail, deadline_after};
 
 /// RRT-Connect over object poses, then OManip, smoothing and the shared validation.
 #[derive(Debug, Clone)]
@@ -171,20 +171,17 @@ impl Planner for RrtConnect {
         let cfg = &self.cfg;
         let started = Instant::now();
         let deadline = deadline_after(started, problem.limits().time_s);
-        let tail = Tail {
+        let tail = PlanTail {
             name: self.name(),
             smoothing: cfg.smoothing,
             rmp: &cfg.rmp,
             validation: &cfg.validation,
             started,
         };
+        if let Some(refused) = tail.refuse(problem) {
+            return Ok(refused);
+        }
         let mut stats = PlanStats::default();
-        if problem.grasps().is_empty() {
-            return Ok(tail.fail(FailureReason::NoGrasps, stats));
-        }
-        if let Some(reason) = problem.unreachable_end() {
-            return Ok(tail.fail(reason, stats));
-        }
         let space = ObjectSpace::new(problem, &cfg.validation.object);
         let path_started = Instant::now();
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
@@ -446,13 +443,6 @@ fn sample(
     }
     let on_arc = start.interpolate(goal, rng.random());
     Pose { x: uniform.x, y: uniform.y, z: uniform.z, ..on_arc }
-}
-
-/// `started + time_s`, far in the future for a budget too large to represent.
-pub(crate) fn deadline_after(started: Instant, time_s: Real) -> Instant {
-    let far = Duration::from_secs(365 * 24 * 3600);
-    let budget = Duration::try_from_secs_f64(time_s).unwrap_or(far).min(far);
-    started + budget
 }
 
 /// The seed of the `k`-th derived run (decouple's halves).

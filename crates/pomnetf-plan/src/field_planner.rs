@@ -15,13 +15,12 @@ use pomnetf_geometry::{Pose, TimeField};
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
+use crate::finish::{PlanTail, deadline_after};
 use crate::flow::{FlowConfig, object_path_within};
-use crate::omanip::{OManipConfig, OManipOutcome, omanip, smooth};
-use crate::plan::{
-    Failure, FailureReason, FlowStats, Plan, PlanOutcome, PlanStats, Planner, Problem,
-};
+use crate::omanip::{OManipConfig, OManipOutcome, omanip};
+use crate::plan::{FailureReason, FlowStats, PlanOutcome, PlanStats, Planner, Problem};
 use crate::rmp::RmpConfig;
-use crate::validate::{PlanValidationConfig, check_plan};
+use crate::validate::PlanValidationConfig;
 
 /// A planner following a time field's gradient flow, then OManip.
 #[derive(Debug, Clone)]
@@ -98,18 +97,19 @@ impl<F: TimeField> Planner for FieldPlanner<F> {
 
     fn plan(&self, problem: &Problem<'_>) -> Result<PlanOutcome> {
         let started = Instant::now();
-        let deadline = started + Duration::from_secs_f64(problem.limits().time_s);
-        let mut stats = PlanStats::default();
-        let fail = |reason: FailureReason, mut stats: PlanStats| {
-            stats.timings.total_s = started.elapsed().as_secs_f64();
-            Ok(PlanOutcome::Failed(Failure { planner: self.name.clone(), reason, stats }))
+        let deadline = deadline_after(started, problem.limits().time_s);
+        let tail = PlanTail {
+            name: &self.name,
+            smoothing: self.cfg.smoothing,
+            rmp: &self.cfg.rmp,
+            validation: &self.cfg.validation,
+            started,
         };
-        if problem.grasps().is_empty() {
-            return fail(FailureReason::NoGrasps, stats);
+        if let Some(refused) = tail.refuse(problem) {
+            return Ok(refused);
         }
-        if let Some(reason) = problem.unreachable_end() {
-            return fail(reason, stats);
-        }
+        let mut stats = PlanStats::default();
+        let fail = |reason: FailureReason, stats: PlanStats| Ok(tail.fail(reason, stats));
         let flow_started = Instant::now();
         let workspace = &problem.scene().workspace;
         let path = object_path_within(
@@ -151,36 +151,7 @@ impl<F: TimeField> Planner for FieldPlanner<F> {
             }
         };
         stats.omanip = solution.stats;
-        let unsmoothed = solution.segments;
-        let mut segments = unsmoothed.clone();
-        if self.cfg.smoothing {
-            let smoothing_started = Instant::now();
-            stats.smoothing = smooth(problem, &mut segments, &self.cfg.rmp, &self.cfg.validation);
-            stats.timings.smoothing_s = smoothing_started.elapsed().as_secs_f64();
-        }
-        let validation_started = Instant::now();
-        let mut plan = Plan::new(&self.name, problem, segments, solution.regrasps.clone());
-        let mut validated = check_plan(problem, &plan, &self.cfg.validation);
-        if validated.is_err() && stats.smoothing.smoothed > 0 {
-            // The smoothed plan fails as a whole: the IK waypoints, counted as fallbacks.
-            stats.smoothing.fallbacks += stats.smoothing.smoothed;
-            stats.smoothing.smoothed = 0;
-            plan = Plan::new(&self.name, problem, unsmoothed, solution.regrasps);
-            validated = check_plan(problem, &plan, &self.cfg.validation);
-        }
-        stats.timings.validation_s = validation_started.elapsed().as_secs_f64();
-        stats.object_translation = plan.stats.object_translation;
-        stats.object_rotation = plan.stats.object_rotation;
-        stats.regrasps = plan.stats.regrasps;
-        match validated {
-            Ok(v) => {
-                stats.validation = Some(v);
-                stats.timings.total_s = started.elapsed().as_secs_f64();
-                plan.stats = stats;
-                Ok(PlanOutcome::Solved(plan))
-            }
-            Err(failure) => fail(FailureReason::Validation { failure }, stats),
-        }
+        Ok(tail.finish(problem, solution.segments, solution.regrasps, stats))
     }
 }
 

@@ -3,6 +3,7 @@
 
 pub mod error;
 pub mod field_planner;
+pub mod finish;
 pub mod flow;
 pub mod omanip;
 pub mod plan;
@@ -11,6 +12,7 @@ pub mod validate;
 
 pub use error::{End, Error, PoseErrorKind, Result};
 pub use field_planner::{FieldPlanner, FieldPlannerConfig};
+pub use finish::{PlanTail, deadline_after};
 pub use flow::{FlowConfig, FlowPath, FlowStop, object_path, object_path_within};
 pub use omanip::{
     OManipConfig, OManipFailure, OManipOutcome, OManipSolution, omanip, straight_path,

@@ -5,6 +5,7 @@ use pomnetf_kinematics::Robot;
 use pomnetf_plan::{Limits, ValidationConfig, check_object_path};
 
 use super::*;
+use pomnetf_plan::deadline_after;
 
 fn check_path(scene: &str, start: Pose, goal: Pose) -> (RrtPath, Vec<Pose>) {
     let scene = Scene::builtin(scene).unwrap();

@@ -5,6 +5,7 @@ use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
 use pomnetf_kinematics::{Grasp, Robot};
 
 use super::*;
+use crate::check_plan;
 use crate::omanip::OManipConfig;
 use crate::plan::Limits;
 use crate::validate::{PlanValidationConfig, ValidationConfig};

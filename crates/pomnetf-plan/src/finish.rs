@@ -1,0 +1,94 @@
+//! The end of every planner (the field planner here, the baselines elsewhere): the failures
+//! before planning, the deadline of a call, and the tail that smooths the segments, builds the
+//! plan and runs the shared validation. Only a validated plan is reported solved.
+
+use std::time::{Duration, Instant};
+
+use pomnetf_geometry::Real;
+
+use crate::omanip::smooth;
+use crate::plan::{
+    Failure, FailureReason, Plan, PlanOutcome, PlanStats, Problem, Regrasp, Segment,
+};
+use crate::rmp::RmpConfig;
+use crate::validate::{PlanValidationConfig, check_plan};
+
+/// `started` plus a budget of `time_s` seconds, at most a year (so an infinite or huge budget
+/// is a far deadline, not an overflow).
+pub fn deadline_after(started: Instant, time_s: Real) -> Instant {
+    let far = Duration::from_secs(365 * 24 * 3600);
+    started + Duration::try_from_secs_f64(time_s).unwrap_or(far).min(far)
+}
+
+/// The end every planner shares: its failures, and smoothing, the plan and the shared validation
+/// (falling back to the unsmoothed segments when the smoothed plan fails it).
+#[derive(Debug, Clone, Copy)]
+pub struct PlanTail<'c> {
+    /// The planner's name, as in its records.
+    pub name: &'c str,
+    /// Whether segments are smoothed (RMP) before validation.
+    pub smoothing: bool,
+    /// The smoother's settings.
+    pub rmp: &'c RmpConfig,
+    /// The shared validator's settings.
+    pub validation: &'c PlanValidationConfig,
+    /// When the planner call began (for `total_s`).
+    pub started: Instant,
+}
+
+impl PlanTail<'_> {
+    /// The failure every planner reports before planning: no grasps, or an end the
+    /// reachability map marks unreachable. `None` when planning can start.
+    pub fn refuse(&self, problem: &Problem<'_>) -> Option<PlanOutcome> {
+        if problem.grasps().is_empty() {
+            return Some(self.fail(FailureReason::NoGrasps, PlanStats::default()));
+        }
+        let reason = problem.unreachable_end()?;
+        Some(self.fail(reason, PlanStats::default()))
+    }
+
+    /// A failed outcome with `reason`, the total time filled in.
+    pub fn fail(&self, reason: FailureReason, mut stats: PlanStats) -> PlanOutcome {
+        stats.timings.total_s = self.started.elapsed().as_secs_f64();
+        PlanOutcome::Failed(Failure { planner: self.name.to_string(), reason, stats })
+    }
+
+    /// Smoothing (when on), the plan of `segments` and `regrasps`, and its validation.
+    pub fn finish(
+        &self,
+        problem: &Problem<'_>,
+        segments: Vec<Segment>,
+        regrasps: Vec<Regrasp>,
+        mut stats: PlanStats,
+    ) -> PlanOutcome {
+        let unsmoothed = segments;
+        let mut segments = unsmoothed.clone();
+        if self.smoothing {
+            let t = Instant::now();
+            stats.smoothing = smooth(problem, &mut segments, self.rmp, self.validation);
+            stats.timings.smoothing_s = t.elapsed().as_secs_f64();
+        }
+        let t = Instant::now();
+        let mut plan = Plan::new(self.name, problem, segments, regrasps.clone());
+        let mut validated = check_plan(problem, &plan, self.validation);
+        if validated.is_err() && stats.smoothing.smoothed > 0 {
+            stats.smoothing.fallbacks += stats.smoothing.smoothed;
+            stats.smoothing.smoothed = 0;
+            plan = Plan::new(self.name, problem, unsmoothed, regrasps);
+            validated = check_plan(problem, &plan, self.validation);
+        }
+        stats.timings.validation_s = t.elapsed().as_secs_f64();
+        stats.object_translation = plan.stats.object_translation;
+        stats.object_rotation = plan.stats.object_rotation;
+        stats.regrasps = plan.stats.regrasps;
+        match validated {
+            Ok(v) => {
+                stats.validation = Some(v);
+                stats.timings.total_s = self.started.elapsed().as_secs_f64();
+                plan.stats = stats;
+                PlanOutcome::Solved(plan)
+            }
+            Err(failure) => self.fail(FailureReason::Validation { failure }, stats),
+        }
+    }
+}
