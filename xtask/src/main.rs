@@ -6,7 +6,9 @@
 //!   paper's figures beside ours into `target/pomnetf/table1.{md,json}` and prints it.
 //! - `reproduce-table2 [same flags]`: trains (or reuses) the field methods' fields and renders
 //!   the training hours beside the paper's into `target/pomnetf/table2.{md,json}`.
-//! - `bench-check`: hot-path benchmarks against a committed baseline (not yet available).
+//! - `bench-check [--update] [--tolerance 1.5] [--only a,b] [--rounds N]`: times the hot paths
+//!   as ratios to a calibration loop (`pomnetf-hotpaths`, dev profile) and fails when one is
+//!   more than the tolerance slower than `data/bench/baseline.json` (see `bench_check.rs`).
 //!
 //! The tidy checks are `#[test]`s in `tidy.rs`, so `cargo test` runs them.
 
@@ -15,13 +17,15 @@ use std::process::{Command, ExitCode, Stdio};
 
 use anyhow::{Context, bail};
 
+mod bench_check;
 mod tables;
 #[cfg(test)]
 mod tidy;
 
-const USAGE: &str = "usage: cargo xtask <reproduce-table1 | reproduce-table2 | bench-check> \
+const USAGE: &str = "usage: cargo xtask <reproduce-table1 | reproduce-table2> \
                      [--profile quick|smoke|paper|FILE] [--scenes a,b] [--methods a,b] \
-                     [--objects-dir DIR]";
+                     [--objects-dir DIR]\n       cargo xtask bench-check [--update] \
+                     [--tolerance 1.5] [--only a,b] [--rounds N] [--baseline FILE]";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -32,13 +36,7 @@ fn main() -> ExitCode {
     let res = match command.as_str() {
         "reproduce-table1" => reproduce(&args[1..], Table::One),
         "reproduce-table2" => reproduce(&args[1..], Table::Two),
-        "bench-check" => {
-            eprintln!(
-                "`cargo xtask bench-check`: not yet available; it lands with the reproduction \
-                 issue's benchmark gate. `cargo bench` runs the criterion benches today."
-            );
-            return ExitCode::FAILURE;
-        }
+        "bench-check" => bench_check::bench_check(&args[1..], &project_root()),
         "-h" | "--help" | "help" => {
             println!("{USAGE}");
             return ExitCode::SUCCESS;
@@ -169,7 +167,7 @@ fn reproduce(args: &[String], table: Table) -> anyhow::Result<()> {
 }
 
 /// Writes through a temporary file in the same folder, so a reader never sees half a table.
-fn write(path: &Path, text: &str) -> anyhow::Result<()> {
+pub(crate) fn write(path: &Path, text: &str) -> anyhow::Result<()> {
     let dir = path.parent().context("a file in a folder")?;
     std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
     let tmp = path.with_extension("tmp");

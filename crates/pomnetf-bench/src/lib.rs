@@ -11,6 +11,8 @@
 //!   fields, every method on the same cases and the same validator) to one JSON record, which
 //!   the `pomnetf-bench` program writes and `cargo xtask reproduce-table1` renders
 //!   (SPEC.md §8).
+//! - [`hotpaths::measure`]: the hot paths timed as ratios to a calibration loop in the same
+//!   run, which `cargo xtask bench-check` compares with the committed baseline.
 //!
 //! It is the one crate that plugs the neural field into the planners.
 #![warn(missing_docs)]
@@ -18,5 +20,6 @@
 pub mod baselines;
 pub mod cases;
 pub mod fixture;
+pub mod hotpaths;
 pub mod profile;
 pub mod reproduce;
