@@ -11,7 +11,7 @@ pub mod reach;
 pub mod robot;
 pub mod urdf;
 
-pub use collision::{Attached, CollisionConfig, Contact};
+pub use collision::{Attached, CollisionConfig, Contact, ToolBody};
 pub use error::{Error, Result, UrdfErrorKind};
 pub use fk::{fk_into, jacobian_into, tool_pose};
 pub use grasp::{Grasp, GraspConfig, Gripper};

@@ -42,7 +42,14 @@
 //!   grasp to the first of the next, with the hand free: checked against the scene and itself,
 //!   and the arm's links other than the hand against the object resting at p_c
 //!   ([`check_transit`]). Approach and retreat motions of the hand are not planned.
-//! - For each grasp, the hand must first reach the last waypoint collision-free (a cheap filter);
+//! - For each grasp, the hand's own body (the links rigid with the tool frame,
+//!   [`ToolBody`]) must be clear of the obstacles at both ends of the path and both ends'
+//!   targets within the arm's reach bound, checked without IK; then the hand must reach the
+//!   last waypoint collision-free (a cheap filter). That filter first runs with few IK restarts
+//!   ([`OManipConfig::screen_restarts`]) over all grasps in score order; only when none of the
+//!   grasps that passed gives a motion are the ones it refused screened again with the full
+//!   restarts, in score order, so no grasp is lost, and a grasp that fails the full screen at a
+//!   pose is not screened there again within the same call (decouple's halves share ends);
 //!   then the first waypoint is solved from the held configuration (or the robot's home), and
 //!   the trajectory followed from there; when that fails (IK, continuity, collision, transit),
 //!   from the last waypoint's solution (the same IK branch), then from random configurations,
@@ -51,13 +58,16 @@
 //! - Smoothing ([`smooth`]) is a separate step after OManip, so that a planner can time it
 //!   apart; each smoothed segment is re-validated and falls back to its IK waypoints.
 
+use std::collections::HashSet;
 use std::time::Instant;
 
 use pomnetf_geometry::math::Isometry3;
 use pomnetf_geometry::{Pose, PoseMetric, Real};
 use pomnetf_kinematics::collision::{CollisionWorkspace, check_q};
 use pomnetf_kinematics::ik::{self, IkWorkspace, TrajectoryFailureKind, TrajectoryOutcome};
-use pomnetf_kinematics::{Attached, IkConfig, PathCheck, PathCheckConfig, check_joint_path};
+use pomnetf_kinematics::{
+    Attached, IkConfig, PathCheck, PathCheckConfig, ToolBody, check_joint_path,
+};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
@@ -94,6 +104,10 @@ pub struct OManipConfig {
     /// IK solutions tried for the first waypoint of a grasp when the previous ones collide.
     /// Default: 4.
     pub first_waypoint_attempts: usize,
+    /// Random restarts of the quick first screen of each grasp at the path's last waypoint
+    /// (see the module doc); the grasps it refuses are tried again with `ik.restarts` when no
+    /// grasp passed. Default: 1.
+    pub screen_restarts: usize,
     /// The IK solver. Default: `IkConfig::default()` with 10 restarts (1 mm, 0.01 rad).
     pub ik: IkConfig,
     /// The joint path check of each grasp's motion. Default: `PathCheckConfig::default()`.
@@ -144,6 +158,7 @@ impl Default for OManipConfig {
             max_joint_step: 0.3,
             transit_step: 0.25,
             first_waypoint_attempts: 4,
+            screen_restarts: 1,
             ik: IkConfig { restarts: 10, ..IkConfig::default() },
             path_check: PathCheckConfig::default(),
             object_check: ValidationConfig::default(),
@@ -264,6 +279,8 @@ pub fn omanip(
         stats: OManipStats::default(),
         ik_ws: IkWorkspace::new(problem.robot()),
         collision_ws: CollisionWorkspace::new(problem.robot()),
+        tool_body: ToolBody::new(problem.robot()),
+        screened_out: HashSet::new(),
         rng: ChaCha8Rng::seed_from_u64(cfg.ik.seed),
     };
     let res = ctx.solve(path, None, 0)?;
@@ -321,6 +338,9 @@ struct Ctx<'c, 'a> {
     stats: OManipStats,
     ik_ws: IkWorkspace,
     collision_ws: CollisionWorkspace,
+    tool_body: ToolBody,
+    /// `(grasp, last pose's bits)` that failed the full screen from home in this call.
+    screened_out: HashSet<(usize, [u64; 6])>,
     rng: ChaCha8Rng,
 }
 
@@ -354,12 +374,24 @@ impl Ctx<'_, '_> {
             .filter(|_| n_grasps > 0)
             .into_iter()
             .chain((0..n_grasps).filter(|&g| Some(g) != held.map(|h| h.grasp)));
+        let mut deferred = Vec::new();
         for grasp in order {
             if Instant::now() > self.deadline {
                 self.timed_out = true;
                 return Ok(None);
             }
-            if let Some(chain) = self.try_grasp(&dense, grasp, held)? {
+            match self.try_grasp(&dense, grasp, held, Screen::Quick)? {
+                Tried::Solved(chain) => return Ok(Some(chain)),
+                Tried::Deferred => deferred.push(grasp),
+                Tried::Failed => {}
+            }
+        }
+        for grasp in deferred {
+            if Instant::now() > self.deadline {
+                self.timed_out = true;
+                return Ok(None);
+            }
+            if let Tried::Solved(chain) = self.try_grasp(&dense, grasp, held, Screen::Full)? {
                 return Ok(Some(chain));
             }
         }
@@ -435,7 +467,8 @@ impl Ctx<'_, '_> {
         dense: &[Pose],
         grasp: usize,
         held: Option<&Held>,
-    ) -> Result<Option<Chain>> {
+        screen: Screen,
+    ) -> Result<Tried> {
         let problem = self.problem;
         let robot = problem.robot();
         self.stats.grasps_tried += 1;
@@ -446,19 +479,44 @@ impl Ctx<'_, '_> {
         let attached =
             Attached { object: problem.object(), tool_from_obj: obj_from_grasp.inverse() };
         let continuing = held.is_some_and(|h| h.grasp == grasp);
+        let last = targets.len() - 1;
+        // No IK where the hand itself is in an obstacle or out of reach at an end.
+        if !continuing && self.end_blocked(&targets[0]) || self.end_blocked(&targets[last]) {
+            self.stats.unreachable += 1;
+            self.stats.blocked_ends += 1;
+            return Ok(Tried::Failed);
+        }
+        // A grasp that failed the full screen at this last pose (from home) fails it again.
+        let key = (grasp, dense[last].to_array().map(Real::to_bits));
+        if !continuing && self.screened_out.contains(&key) {
+            self.stats.unreachable += 1;
+            return Ok(Tried::Failed);
+        }
         let home = robot.home();
         // The hand must reach the last waypoint collision-free at all: a cheap filter, and its
         // configuration seeds the second try at the first waypoint (the same IK branch).
-        let last = targets.len() - 1;
         let seed_last: &[Real] = if continuing { &held.expect("continuing").q } else { &home };
-        let Some(q_last) = self.free_ik(&targets[last], seed_last, &attached) else {
+        let quick = screen == Screen::Quick && !continuing;
+        let ik_cfg = if quick {
+            IkConfig { restarts: self.cfg.screen_restarts, ..self.cfg.ik.clone() }
+        } else {
+            self.cfg.ik.clone()
+        };
+        let Some(q_last) = self.free_ik(&targets[last], seed_last, &attached, &ik_cfg) else {
+            if quick && self.cfg.screen_restarts < self.cfg.ik.restarts {
+                return Ok(Tried::Deferred);
+            }
+            if !continuing {
+                self.screened_out.insert(key);
+            }
             self.stats.unreachable += 1;
-            return Ok(None);
+            return Ok(Tried::Failed);
         };
         // The first waypoint from the held configuration (or home), then from the last
         // waypoint's solution, then from random configurations. A held grasp goes on from
         // exactly its configuration, once.
         let attempts = if continuing { 1 } else { self.cfg.first_waypoint_attempts };
+        let full_ik = self.cfg.ik.clone();
         let mut failure = Attempt::Unreachable;
         for attempt in 0..attempts {
             let seed = match attempt {
@@ -466,7 +524,7 @@ impl Ctx<'_, '_> {
                 1 => q_last.clone(),
                 _ => robot.random_q(&mut self.rng),
             };
-            let Some(q0) = self.free_ik(&targets[0], &seed, &attached) else {
+            let Some(q0) = self.free_ik(&targets[0], &seed, &attached, &full_ik) else {
                 continue;
             };
             if continuing && held.is_some_and(|h| h.q != q0) {
@@ -474,7 +532,7 @@ impl Ctx<'_, '_> {
                 break;
             }
             match self.follow(dense, &targets, grasp, &q0, held, &attached)? {
-                Ok(chain) => return Ok(Some(chain)),
+                Ok(chain) => return Ok(Tried::Solved(chain)),
                 Err(f) => failure = f,
             }
         }
@@ -484,7 +542,23 @@ impl Ctx<'_, '_> {
             Attempt::Collision => self.stats.collisions += 1,
             Attempt::Transit => self.stats.transit_failures += 1,
         }
-        Ok(None)
+        Ok(Tried::Failed)
+    }
+
+    /// True when no configuration can put the tool at `base_from_tool` collision-free: the
+    /// tool's rigid body touches an obstacle there, or the target is beyond the reach bound.
+    fn end_blocked(&self, base_from_tool: &Isometry3<Real>) -> bool {
+        let robot = self.problem.robot();
+        let reach = (base_from_tool.translation.vector - robot.reach_center()).norm();
+        reach > robot.reach_bound()
+            || self
+                .tool_body
+                .hits_scene(
+                    self.problem.scene(),
+                    base_from_tool,
+                    self.cfg.path_check.collision.margin,
+                )
+                .is_some()
     }
 
     /// A collision-free IK solution (with the object attached) for one target from `seed`.
@@ -493,19 +567,13 @@ impl Ctx<'_, '_> {
         target: &Isometry3<Real>,
         seed: &[Real],
         attached: &Attached<'_>,
+        ik_cfg: &IkConfig,
     ) -> Option<Vec<Real>> {
         let problem = self.problem;
         let robot = problem.robot();
         let mut q = vec![0.0; robot.dof()];
-        let report = ik::solve_with(
-            robot,
-            target,
-            seed,
-            &self.cfg.ik,
-            &mut self.rng,
-            &mut self.ik_ws,
-            &mut q,
-        );
+        let report =
+            ik::solve_with(robot, target, seed, ik_cfg, &mut self.rng, &mut self.ik_ws, &mut q);
         let free = report.solved
             && check_q(
                 robot,
@@ -577,6 +645,26 @@ impl Ctx<'_, '_> {
         };
         Ok(Ok(Chain { segments: vec![segment], regrasps: Vec::new(), lead_transit }))
     }
+}
+
+/// How hard the last-waypoint screen of a grasp tries (see the module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Screen {
+    /// `screen_restarts` random restarts; a refusal is deferred to the full screen.
+    Quick,
+    /// The IK's full restarts; a refusal is final.
+    Full,
+}
+
+/// What one grasp gave.
+#[derive(Debug)]
+enum Tried {
+    /// A motion.
+    Solved(Chain),
+    /// Refused by the quick screen only: to be tried again with the full one.
+    Deferred,
+    /// No motion (counted in the stats).
+    Failed,
 }
 
 /// Why one try of a grasp failed (the last try's reason is counted).

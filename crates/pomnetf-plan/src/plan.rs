@@ -218,6 +218,9 @@ pub struct OManipStats {
     pub invalid_paths: usize,
     /// Attempts that failed because IK did not reach a waypoint.
     pub unreachable: usize,
+    /// Of those, the ones refused before any IK: at an end of the path the hand would be in
+    /// an obstacle, or the hand's target is beyond the arm's reach.
+    pub blocked_ends: usize,
     /// Attempts that failed on the joint continuity bound.
     pub jumps: usize,
     /// Attempts whose joint path collided (arm or held object).

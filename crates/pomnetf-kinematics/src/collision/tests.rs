@@ -143,3 +143,71 @@ fn random_configurations_are_mostly_free_of_self_collision() {
 }
 
 use pomnetf_geometry::math::Point3;
+
+#[test]
+fn the_tool_body_alone_finds_the_hand_in_the_table() {
+    let robot = Robot::panda();
+    let scene = table();
+    let body = ToolBody::new(&robot);
+    // link7, the flange, the hand and both fingers.
+    assert!(body.len() >= 4, "{} shapes", body.len());
+    for (z, hits) in [(0.02, false), (0.005, true)] {
+        let q = hand_down_at(&robot, z);
+        let tool = crate::fk::tool_pose(&robot, &q);
+        assert_eq!(body.hits_scene(&scene, &tool, 0.0).is_some(), hits, "z = {z}");
+    }
+    assert!(
+        body.hits_scene(&scene, &crate::fk::tool_pose(&robot, &hand_down_at(&robot, 0.02)), 0.02)
+            .is_some()
+    );
+}
+
+#[test]
+fn where_the_tool_body_hits_the_scene_the_whole_arm_does() {
+    // The filter's promise: a tool pose where the body touches an obstacle has no free
+    // configuration. Random configurations, some with the hand in the table.
+    use rand::SeedableRng;
+    let robot = Robot::panda();
+    let scene = table();
+    let body = ToolBody::new(&robot);
+    let cfg = CollisionConfig { self_collision: false, ..CollisionConfig::default() };
+    let mut ws = CollisionWorkspace::new(&robot);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let mut hits = 0;
+    for _ in 0..500 {
+        let q = robot.random_q(&mut rng);
+        let tool = crate::fk::tool_pose(&robot, &q);
+        if body.hits_scene(&scene, &tool, 0.0).is_some() {
+            hits += 1;
+            let contact = check_q(&robot, &scene, &q, None, &cfg, &mut ws);
+            assert!(
+                matches!(contact, Some(Contact::LinkObstacle { .. })),
+                "the tool body hits the table at {q:?}, check_q says {contact:?}"
+            );
+        }
+    }
+    assert!(hits > 10, "only {hits} of 500 random configurations put the hand in the table");
+}
+
+#[test]
+fn the_closed_form_cylinder_box_is_parrys() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let cylinder = SharedShape::cylinder(0.092, 0.06);
+    let cuboid = SharedShape::cuboid(0.1, 0.02, 0.3);
+    for _ in 0..200 {
+        let pose = Isometry3::from_parts(
+            Translation3::new(rng.random(), rng.random(), rng.random()),
+            UnitQuaternion::from_euler_angles(
+                rng.random_range(-3.0..3.0),
+                rng.random_range(-1.5..1.5),
+                rng.random_range(-3.0..3.0),
+            ),
+        );
+        for shape in [&cylinder, &cuboid] {
+            let (ours, parry) = (shape_aabb(&pose, shape), shape.compute_aabb(&pose));
+            assert!((ours.mins - parry.mins).norm() < 1e-9, "{ours:?} vs {parry:?}");
+            assert!((ours.maxs - parry.maxs).norm() < 1e-9, "{ours:?} vs {parry:?}");
+        }
+    }
+}

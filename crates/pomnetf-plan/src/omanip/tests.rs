@@ -184,3 +184,55 @@ fn omanip_carries_a_given_path_as_a_baseline_would() {
     let nan = Pose { x: Real::NAN, ..start };
     assert!(omanip(&problem, &[start, nan, goal], &mut straight_path, &cfg, deadline).is_err());
 }
+
+#[test]
+fn grasps_with_the_hand_in_the_table_are_refused_before_ik_and_screening_loses_no_plan() {
+    use pomnetf_geometry::{Object, Scene};
+    use pomnetf_kinematics::Robot;
+    use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
+
+    let scene = Scene::builtin("tabletop").unwrap();
+    let object = Object::builtin("004_sugar_box").unwrap();
+    let robot = Robot::panda();
+    let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
+    // Just above the table (1 cm of clearance), moved across it: grasps from below put the hand
+    // in the table at both ends.
+    let clear_at = |z: Real, yaw: Real| {
+        let p = Pose::new(0.45, 0.0, z, 0.0, 0.0, yaw);
+        pomnetf_geometry::distance::signed_distance(&scene, &object, &p.to_isometry())
+    };
+    let z = (0..400).map(|k| k as Real * 0.001).find(|&z| clear_at(z, 0.0) > 0.01).unwrap();
+    assert!(clear_at(z, 0.5) > 0.0);
+    let start = Pose::new(0.45, 0.2, z, 0.0, 0.0, 0.0);
+    let goal = Pose::new(0.45, -0.2, z, 0.0, 0.0, 0.5);
+    // The grasps whose hand is in the table at the start first.
+    let body = ToolBody::new(&robot);
+    let base_from_world = scene.world_from_base.inverse();
+    let blocked = |g: &pomnetf_kinematics::Grasp, end: &Pose| {
+        let target = base_from_world * end.to_isometry() * g.obj_from_grasp;
+        body.hits_scene(&scene, &target, 0.0).is_some()
+    };
+    let (mut grasps, free): (Vec<_>, Vec<_>) = grasps.into_iter().partition(|g| blocked(g, &start));
+    let n_blocked = grasps.len();
+    assert!(n_blocked > 10, "{n_blocked} grasps from below");
+    grasps.extend(free);
+    let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal).unwrap();
+    let deadline = Instant::now() + std::time::Duration::from_secs(20);
+    let quick = OManipConfig::default();
+    // A screen with the full restarts is the unscreened algorithm: one pass, nothing deferred.
+    let full = OManipConfig { screen_restarts: quick.ik.restarts, ..OManipConfig::default() };
+    let mut solved = Vec::new();
+    for cfg in [&quick, &full] {
+        let outcome = omanip(&problem, &[start, goal], &mut straight_path, cfg, deadline).unwrap();
+        let OManipOutcome::Solved(solution) = outcome else { panic!("{outcome:?}") };
+        assert!(solution.stats.blocked_ends >= n_blocked, "{:?}", solution.stats);
+        assert!(solution.stats.blocked_ends <= solution.stats.unreachable);
+        solved.push(solution);
+    }
+    // The motions use grasps whose hand is clear of the table at both ends.
+    for s in solved.iter().flat_map(|s| &s.segments) {
+        let g = &grasps[s.grasp.index];
+        assert!(s.grasp.index >= n_blocked);
+        assert!(!blocked(g, &s.object_path[0]) && !blocked(g, s.object_path.last().unwrap()));
+    }
+}
