@@ -5,7 +5,8 @@
 //!
 //! `cargo run --release -p pomnetf-bench --example plan_timing [-- <queries> [<checkpoint>]]`
 //! (default 32 solved queries of 96, the field of `target/pomnetf/bench/tabletop-field`, trained
-//! there first when missing, as the bench does).
+//! there first when missing, as the bench does). `PLAN_TIMING_QUERIES=3,8` plans only those
+//! queries (by index), each `PLAN_TIMING_REPEAT` times (default 1), for profiling.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -58,6 +59,11 @@ fn main() -> anyhow::Result<()> {
     for f in &fields {
         planners.push(FieldPlanner::new("pom-netf", f, FieldPlannerConfig::default())?);
     }
+    let only: Option<Vec<usize>> = std::env::var("PLAN_TIMING_QUERIES")
+        .ok()
+        .map(|v| v.split(',').map(|i| i.trim().parse()).collect::<Result<_, _>>())
+        .transpose()?;
+    let repeat: usize = std::env::var("PLAN_TIMING_REPEAT").map_or(Ok(1), |v| v.parse())?;
     let mut solved_times = Vec::new();
     println!(
         "query object   total_ms flow_ms omanip_ms smooth_ms valid_ms  grasps unreach blocked \
@@ -67,6 +73,20 @@ fn main() -> anyhow::Result<()> {
     {
         if solved_times.len() == want {
             break;
+        }
+        if only.as_ref().is_some_and(|o| !o.contains(&i)) {
+            continue;
+        }
+        for _ in 1..repeat {
+            let problem = Problem::new(
+                &scene,
+                &objects[q.object],
+                &robot,
+                &grasps[q.object],
+                q.start,
+                q.goal,
+            )?;
+            std::hint::black_box(planners[q.object].plan(&problem)?);
         }
         let problem =
             Problem::new(&scene, &objects[q.object], &robot, &grasps[q.object], q.start, q.goal)?;

@@ -5,8 +5,8 @@
 //!   it is (`pom-netf`, `ntfields`, `p-ntfields` for the trained variants).
 //!
 //! Decouple's halves are re-planned with the same flow; a plan is reported solved only when
-//! [`check_plan`] passes (when the smoothed plan fails it, the IK waypoints are validated
-//! instead). Each stage is timed with `std::time::Instant` into [`Timings`](crate::Timings):
+//! [`check_plan`] passes (a smoothed segment it rejects goes back to its IK waypoints and the
+//! plan is checked again). Each stage is timed with `std::time::Instant` into [`Timings`](crate::Timings):
 //! the flows (top level and halves) in `flow_s`, the rest of OManip in `omanip_s`.
 
 use std::time::{Duration, Instant};

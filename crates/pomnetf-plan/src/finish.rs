@@ -6,12 +6,12 @@ use std::time::{Duration, Instant};
 
 use pomnetf_geometry::Real;
 
-use crate::omanip::smooth;
+use crate::omanip::smooth_unchecked;
 use crate::plan::{
     Failure, FailureReason, Plan, PlanOutcome, PlanStats, Problem, Regrasp, Segment,
 };
 use crate::rmp::RmpConfig;
-use crate::validate::{PlanValidationConfig, check_plan};
+use crate::validate::{PlanFailure, PlanValidationConfig, check_plan};
 
 /// `started` plus a budget of `time_s` seconds, at most a year (so an infinite or huge budget
 /// is a far deadline, not an overflow).
@@ -21,7 +21,8 @@ pub fn deadline_after(started: Instant, time_s: Real) -> Instant {
 }
 
 /// The end every planner shares: its failures, and smoothing, the plan and the shared validation
-/// (falling back to the unsmoothed segments when the smoothed plan fails it).
+/// (each smoothed segment the validation rejects goes back to its IK waypoints, and the plan is
+/// checked again: the validation runs once when smoothing is sound).
 #[derive(Debug, Clone, Copy)]
 pub struct PlanTail<'c> {
     /// The planner's name, as in its records.
@@ -63,19 +64,38 @@ impl PlanTail<'_> {
     ) -> PlanOutcome {
         let unsmoothed = segments;
         let mut segments = unsmoothed.clone();
+        let mut changed = vec![false; segments.len()];
         if self.smoothing {
             let t = Instant::now();
-            stats.smoothing = smooth(problem, &mut segments, self.rmp, self.validation);
+            stats.smoothing = smooth_unchecked(problem, &mut segments, self.rmp, &mut changed);
             stats.timings.smoothing_s = t.elapsed().as_secs_f64();
         }
+        // The smoothed segments are checked by the plan's own validation: a segment it rejects
+        // goes back to its IK waypoints (and the plan is checked again); any other failure
+        // while some segment is smoothed sends them all back.
         let t = Instant::now();
-        let mut plan = Plan::new(self.name, problem, segments, regrasps.clone());
-        let mut validated = check_plan(problem, &plan, self.validation);
-        if validated.is_err() && stats.smoothing.smoothed > 0 {
-            stats.smoothing.fallbacks += stats.smoothing.smoothed;
-            stats.smoothing.smoothed = 0;
-            plan = Plan::new(self.name, problem, unsmoothed, regrasps);
+        let (mut plan, mut validated);
+        loop {
+            plan = Plan::new(self.name, problem, segments.clone(), regrasps.clone());
             validated = check_plan(problem, &plan, self.validation);
+            let revert: Vec<usize> = match &validated {
+                Ok(_) => break,
+                Err(
+                    PlanFailure::Arm { segment, .. } | PlanFailure::HandOffPath { segment, .. },
+                ) if changed.get(*segment) == Some(&true) => {
+                    vec![*segment]
+                }
+                Err(_) => (0..segments.len()).filter(|&i| changed[i]).collect(),
+            };
+            if revert.is_empty() {
+                break;
+            }
+            for i in revert {
+                segments[i] = unsmoothed[i].clone();
+                changed[i] = false;
+                stats.smoothing.smoothed -= 1;
+                stats.smoothing.fallbacks += 1;
+            }
         }
         stats.timings.validation_s = t.elapsed().as_secs_f64();
         stats.object_translation = plan.stats.object_translation;

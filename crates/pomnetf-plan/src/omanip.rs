@@ -218,16 +218,9 @@ pub fn smooth(
 ) -> SmoothingStats {
     let mut stats = SmoothingStats { enabled: true, ..SmoothingStats::default() };
     for (index, segment) in segments.iter_mut().enumerate() {
-        let report = smooth_segment(problem.robot(), &segment.joint_path, rmp);
-        if !report.stats.smoothed() {
+        let Some(candidate) = smoothed(problem, segment, rmp) else {
             stats.unchanged += 1;
             continue;
-        }
-        let candidate = Segment {
-            grasp: segment.grasp,
-            object_path: poses_at(&segment.object_path, &report.progress),
-            joint_path: report.trajectory,
-            smoothed: true,
         };
         if check_segment(problem, index, &candidate, validation).is_ok() {
             *segment = candidate;
@@ -237,6 +230,40 @@ pub fn smooth(
         }
     }
     stats
+}
+
+/// [`smooth`] without the per-segment check, for a caller that validates the whole plan next
+/// and reverts the segments it rejects (the planners' tail): `true` in `changed[i]` for each
+/// segment replaced by its smoothed motion.
+pub(crate) fn smooth_unchecked(
+    problem: &Problem<'_>,
+    segments: &mut [Segment],
+    rmp: &RmpConfig,
+    changed: &mut [bool],
+) -> SmoothingStats {
+    let mut stats = SmoothingStats { enabled: true, ..SmoothingStats::default() };
+    for (segment, changed) in segments.iter_mut().zip(changed.iter_mut()) {
+        match smoothed(problem, segment, rmp) {
+            Some(candidate) => {
+                *segment = candidate;
+                *changed = true;
+                stats.smoothed += 1;
+            }
+            None => stats.unchanged += 1,
+        }
+    }
+    stats
+}
+
+/// The smoothed motion of one segment, or `None` when the smoother left it as it was.
+fn smoothed(problem: &Problem<'_>, segment: &Segment, rmp: &RmpConfig) -> Option<Segment> {
+    let report = smooth_segment(problem.robot(), &segment.joint_path, rmp);
+    report.stats.smoothed().then(|| Segment {
+        grasp: segment.grasp,
+        object_path: poses_at(&segment.object_path, &report.progress),
+        joint_path: report.trajectory,
+        smoothed: true,
+    })
 }
 
 /// The straight object path from `start` to `goal` (OManip densifies it): the path function

@@ -4,6 +4,11 @@
 //!   apart, by the project's one interpolation [`Pose::interpolate`]) and each pose checked with
 //!   the object's collision geometry against the scene, inside the workspace, and the endpoints
 //!   within tolerance of the start and goal.
+//!   Not every pose needs a distance query: a pose whose clearance exceeds the required one by
+//!   `c` certifies the poses after it that no point of the object's collision geometry is
+//!   farther than `c` from (translation plus bounding radius times rotation angle), so the
+//!   check computes the clearance only where that bound runs out (conservative advancement).
+//!   Every sample is still checked; the result is the same as computing each one.
 //!
 //! - [`check_plan`]: a whole [`Plan`] of a [`Problem`]: its structure (segments joined at
 //!   their ends, one regrasp between consecutive segments, grasps of the problem), the object
@@ -101,10 +106,15 @@ pub struct ObjectPathStats {
     pub translation_length: Real,
     /// Total rotation, rad.
     pub rotation_length: Real,
-    /// Smallest clearance over the checked poses, m.
+    /// Smallest clearance over the poses whose clearance was computed, m (every other pose
+    /// is certified to keep more than the required clearance).
     pub min_clearance: Real,
     /// Poses checked.
     pub checked: usize,
+    /// Of those, the poses whose clearance was computed (the others were certified by the
+    /// clearance of an earlier one).
+    #[serde(default)]
+    pub computed: usize,
 }
 
 /// The measures of a path's polyline (no collision checks).
@@ -141,17 +151,33 @@ pub fn check_object_path(
         }
     }
     let mut min_clearance = Real::INFINITY;
-    let mut checked = 0;
+    let (mut checked, mut computed) = (0, 0);
+    // No point of the collision geometry is farther than this from the object's origin.
+    let radius = {
+        let local = object.collision().compute_local_aabb();
+        local.mins.coords.abs().sup(&local.maxs.coords.abs()).norm()
+    };
+    // The last pose whose clearance was computed, and what it had to spare.
+    let mut anchor: Option<(Pose, Real)> = None;
     let mut check = |segment: usize, pose: Pose| -> Result<(), ObjectPathFailure> {
         checked += 1;
         if !scene.in_workspace(&pose) {
             return Err(ObjectPathFailure::OutsideWorkspace { segment, pose });
         }
+        if let Some((a, spare)) = anchor {
+            // The farthest any point of the object moved since `a`, with a safety factor.
+            let moved = a.translation_distance(&pose) + radius * a.rotation_angle(&pose);
+            if moved < CERTIFY_FRACTION * spare {
+                return Ok(());
+            }
+        }
+        computed += 1;
         let clearance = signed_distance(scene, object, &pose.to_isometry());
         min_clearance = min_clearance.min(clearance);
         if clearance <= cfg.min_clearance {
             return Err(ObjectPathFailure::Collision { segment, pose, clearance });
         }
+        anchor = Some((pose, clearance - cfg.min_clearance));
         Ok(())
     };
     check(0, *first)?;
@@ -168,8 +194,19 @@ pub fn check_object_path(
         }
     }
     let (length, translation_length, rotation_length) = path_lengths(poses, metric);
-    Ok(ObjectPathStats { length, translation_length, rotation_length, min_clearance, checked })
+    Ok(ObjectPathStats {
+        length,
+        translation_length,
+        rotation_length,
+        min_clearance,
+        checked,
+        computed,
+    })
 }
+
+/// The part of a pose's spare clearance that certifies the poses after it (the rest absorbs
+/// the distance queries' own tolerance).
+const CERTIFY_FRACTION: Real = 0.9;
 
 /// Settings of [`check_plan`]; every default is documented.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]

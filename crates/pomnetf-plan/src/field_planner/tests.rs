@@ -237,3 +237,27 @@ dt = 0.01
     let err = toml::from_str::<FieldPlannerConfig>("[omanip]\nmax_dept = 1\n").unwrap_err();
     assert!(err.to_string().contains("max_dept"), "{err}");
 }
+
+#[test]
+fn a_smoothed_segment_the_validation_rejects_goes_back_to_its_ik_waypoints() {
+    let f = fixture();
+    // The detour of `a_detour_field_is_followed`, smoothed over twice the default joint motion:
+    // the smoother cuts the bend at the via pose, the hand leaves the object path there.
+    let start = Pose::new(0.3, 0.18, 0.2, 0.0, 0.0, 0.0);
+    let goal = Pose::new(0.3, -0.18, 0.2, 0.0, 0.0, 0.0);
+    let via = Pose::new(0.3, 0.0, 0.4, 0.0, 0.0, 0.0);
+    let mut cfg = FieldPlannerConfig::default();
+    cfg.rmp.advance_radius = 0.06;
+    let problem = Problem::new(&f.scene, &f.object, &f.robot, &f.grasps, start, goal).unwrap();
+    let outcome =
+        FieldPlanner::new("test", ViaField { via }, cfg.clone()).unwrap().plan(&problem).unwrap();
+    let p = outcome.plan().unwrap_or_else(|| panic!("not solved: {outcome:#?}"));
+    let s = p.stats.smoothing;
+    assert_eq!((s.smoothed, s.fallbacks), (0, p.segments.len()), "{s:?}");
+    assert!(p.segments.iter().all(|seg| !seg.smoothed));
+    check_plan(&problem, p, &cfg.validation).expect("the reported plan is the validated one");
+    // The same smoothing checked segment by segment (`smooth`) rejects it too.
+    let mut segments = p.segments.clone();
+    let alone = crate::omanip::smooth(&problem, &mut segments, &cfg.rmp, &cfg.validation);
+    assert_eq!((alone.smoothed, alone.fallbacks), (0, p.segments.len()), "{alone:?}");
+}

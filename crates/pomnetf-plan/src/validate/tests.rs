@@ -241,3 +241,80 @@ mod plans {
         }
     }
 }
+
+/// Every sample of the path (as `check_object_path` takes them) checked by a distance query:
+/// the first that collides, or `None`.
+fn first_collision_by_brute_force(
+    scene: &Scene,
+    object: &Object,
+    poses: &[Pose],
+    cfg: &ValidationConfig,
+) -> Option<Pose> {
+    let mut samples = vec![poses[0]];
+    for w in poses.windows(2) {
+        let n = PoseMetric::steps_between(
+            &w[0],
+            &w[1],
+            cfg.max_translation_step,
+            cfg.max_rotation_step,
+        );
+        for k in 1..=n {
+            samples.push(if k == n {
+                w[1]
+            } else {
+                w[0].interpolate(&w[1], k as Real / n as Real)
+            });
+        }
+    }
+    samples.into_iter().find(|p| {
+        scene.in_workspace(p)
+            && signed_distance(scene, object, &p.to_isometry()) <= cfg.min_clearance
+    })
+}
+
+#[test]
+fn certified_poses_agree_with_a_distance_query_at_every_sample() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+    let metric = PoseMetric::default();
+    let (mut valid, mut invalid, mut saved) = (0, 0, 0);
+    for scene_name in ["tabletop", "cabinet"] {
+        let scene = Scene::builtin(scene_name).unwrap();
+        for object_name in ["025_mug", "004_sugar_box"] {
+            let object = Object::builtin(object_name).unwrap();
+            for clearance in [0.0, 0.01] {
+                let cfg =
+                    ValidationConfig { min_clearance: clearance, ..ValidationConfig::default() };
+                let mut draw = || {
+                    let p = pomnetf_geometry::sample::uniform_pose(&scene.workspace, &mut rng);
+                    // Short, rotating paths, often grazing obstacles.
+                    (p, rng.random_range(0.02..0.25))
+                };
+                for _ in 0..40 {
+                    let ((a, len), (b, _)) = (draw(), draw());
+                    let dir = (b.position() - a.position()).normalize() * len;
+                    let b = Pose { x: a.x + dir.x, y: a.y + dir.y, z: a.z + dir.z, ..b };
+                    if !scene.in_workspace(&b) {
+                        continue;
+                    }
+                    let fast = check_object_path(&scene, &object, &[a, b], &a, &b, &metric, &cfg);
+                    let brute = first_collision_by_brute_force(&scene, &object, &[a, b], &cfg);
+                    match (&fast, brute) {
+                        (Ok(stats), None) => {
+                            valid += 1;
+                            saved += stats.checked - stats.computed;
+                        }
+                        (Err(ObjectPathFailure::Collision { pose, .. }), Some(first)) => {
+                            invalid += 1;
+                            assert!(metric.distance(pose, &first) < 1e-12, "{pose:?} vs {first:?}");
+                        }
+                        (Err(ObjectPathFailure::OutsideWorkspace { .. }), _) => {}
+                        (fast, brute) => panic!("fast {fast:?}, brute force {brute:?}"),
+                    }
+                }
+            }
+        }
+    }
+    assert!(valid > 20 && invalid > 20, "{valid} valid, {invalid} invalid paths");
+    assert!(saved > 0, "certification saved no distance query");
+}
