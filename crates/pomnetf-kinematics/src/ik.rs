@@ -373,13 +373,57 @@ fn dls_step(
             a[(r, s)] = a[(s, r)];
         }
     }
-    let y = a.cholesky()?.solve(e);
+    let y = solve_spd6(&a, e)?;
     let mut largest: Real = 0.0;
     for (c, d) in dq.iter_mut().enumerate().take(n) {
         *d = if free(c) { jac.column(c).dot(&y) } else { 0.0 };
         largest = largest.max(d.abs());
     }
     Some(largest)
+}
+
+/// `a^-1 e` for a symmetric positive definite 6 x 6 `a`, by Cholesky (`a = L L^T`) and two
+/// triangular solves, unrolled for the fixed size (nalgebra's generic decomposition costs a
+/// tenth of an IK iteration). `None` when `a` is not positive definite.
+#[inline]
+#[allow(clippy::needless_range_loop)] // Triangular algebra reads best with its indices.
+fn solve_spd6(a: &Matrix6<Real>, e: &Vector6<Real>) -> Option<Vector6<Real>> {
+    let mut l = [[0.0 as Real; 6]; 6];
+    for j in 0..6 {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= l[j][k] * l[j][k];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return None;
+        }
+        let djj = d.sqrt();
+        l[j][j] = djj;
+        for i in j + 1..6 {
+            let mut v = a[(i, j)];
+            for k in 0..j {
+                v -= l[i][k] * l[j][k];
+            }
+            l[i][j] = v / djj;
+        }
+    }
+    let mut z = [0.0 as Real; 6];
+    for i in 0..6 {
+        let mut v = e[i];
+        for k in 0..i {
+            v -= l[i][k] * z[k];
+        }
+        z[i] = v / l[i][i];
+    }
+    let mut y = Vector6::zeros();
+    for i in (0..6).rev() {
+        let mut v = z[i];
+        for k in i + 1..6 {
+            v -= l[k][i] * y[k];
+        }
+        y[i] = v / l[i][i];
+    }
+    Some(y)
 }
 
 /// Solves a sequence of targets (`base_from_target` each): target 0 warm-starts from `seed`,

@@ -106,7 +106,7 @@ pub struct OManipConfig {
     pub first_waypoint_attempts: usize,
     /// Random restarts of the quick first screen of each grasp at the path's last waypoint
     /// (see the module doc); the grasps it refuses are tried again with `ik.restarts` when no
-    /// grasp passed. Default: 1.
+    /// grasp passed. Default: 0 (one descent from the held configuration or home).
     pub screen_restarts: usize,
     /// The IK solver. Default: `IkConfig::default()` with 10 restarts (1 mm, 0.01 rad).
     pub ik: IkConfig,
@@ -158,7 +158,7 @@ impl Default for OManipConfig {
             max_joint_step: 0.3,
             transit_step: 0.25,
             first_waypoint_attempts: 4,
-            screen_restarts: 1,
+            screen_restarts: 0,
             ik: IkConfig { restarts: 10, ..IkConfig::default() },
             path_check: PathCheckConfig::default(),
             object_check: ValidationConfig::default(),

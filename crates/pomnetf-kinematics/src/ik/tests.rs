@@ -131,3 +131,23 @@ fn unusable_settings_are_errors() {
         assert!(err.contains(what), "{err}");
     }
 }
+
+#[test]
+fn the_unrolled_spd_solve_matches_nalgebras_cholesky() {
+    use nalgebra::{Matrix6, Vector6};
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    for _ in 0..100 {
+        let m = Matrix6::<Real>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let a = m * m.transpose() + Matrix6::identity() * 1e-3;
+        let e = Vector6::<Real>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let ours = super::solve_spd6(&a, &e).unwrap();
+        let theirs = a.cholesky().unwrap().solve(&e);
+        assert!((ours - theirs).norm() <= 1e-9 * theirs.norm().max(1.0), "{ours} vs {theirs}");
+        assert!((a * ours - e).norm() < 1e-8);
+    }
+    // Not positive definite: refused.
+    let mut a = Matrix6::<Real>::identity();
+    a[(3, 3)] = -1.0;
+    assert!(super::solve_spd6(&a, &Vector6::zeros()).is_none());
+}
