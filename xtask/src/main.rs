@@ -115,6 +115,11 @@ fn reproduce(args: &[String], table: Table) -> anyhow::Result<()> {
         root.join("target").join(if release { "release" } else { "debug" }).join("pomnetf-bench");
     let mut run = Command::new(&bin);
     run.current_dir(&root).args(["--profile", &profile]);
+    // Stored planner results are reused only by the same sources (fields are keyed by their
+    // own inputs: data, settings, scene).
+    if let Some(revision) = source_revision(&root) {
+        run.env("POMNETF_SOURCE_REVISION", revision);
+    }
     for (flag, value) in [
         ("--scenes", &flags.scenes),
         ("--methods", &flags.methods),
@@ -164,6 +169,29 @@ fn reproduce(args: &[String], table: Table) -> anyhow::Result<()> {
     println!("{md}");
     eprintln!("[xtask] wrote {}", dir.join(format!("{stem}.{{md,json}}")).display());
     Ok(())
+}
+
+/// The commit of the checkout, with a digest of its uncommitted changes to tracked files when
+/// there are any (`<commit>+<digest>`); `None` outside a git checkout.
+fn source_revision(root: &Path) -> Option<String> {
+    use std::hash::{Hash, Hasher};
+    let git = |args: &[&str]| {
+        Command::new("git")
+            .current_dir(root)
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| o.stdout)
+    };
+    let commit = String::from_utf8(git(&["rev-parse", "HEAD"])?).ok()?.trim().to_string();
+    let diff = git(&["diff", "HEAD", "--", "crates", "data", "Cargo.lock"])?;
+    if diff.is_empty() {
+        return Some(commit);
+    }
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    diff.hash(&mut h);
+    Some(format!("{commit}+{:016x}", h.finish()))
 }
 
 /// Writes through a temporary file in the same folder, so a reader never sees half a table.

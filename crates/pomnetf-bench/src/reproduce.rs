@@ -4,8 +4,10 @@
 //!
 //! Every stage leaves an artefact under the output folder and reuses it while its inputs are
 //! unchanged: `cases/<scene>.json`, `fields/<scene>-<method>/` (a checkpoint and its dataset;
-//! an unfinished one resumes), `results/<scene>-<method>.json`. An interrupted run loses at most
-//! the stage it was in.
+//! an unfinished one resumes), `results/<scene>-<method>.json` (keyed also by the source
+//! revision in [`SOURCE_REVISION_VAR`], so a changed planner plans again; the fields are keyed
+//! by their data, settings and scene only). An interrupted run loses at most the stage it was
+//! in.
 //!
 //! Metrics as the paper (SPEC.md §8): Time is the wall time of a planner call to a feasible
 //! plan (object path, OManip, smoothing; our independent validation is timed apart), Length the
@@ -208,6 +210,17 @@ struct StoredResult {
     records: Vec<CaseRecord>,
 }
 
+/// The environment variable naming the source revision of the planners, which
+/// `cargo xtask reproduce-table1` sets (the commit, and a digest of uncommitted changes): a
+/// stored method result is reused only by the same revision.
+pub const SOURCE_REVISION_VAR: &str = "POMNETF_SOURCE_REVISION";
+
+/// What produced a method result: this crate's version and the source revision.
+fn generator() -> String {
+    let revision = std::env::var(SOURCE_REVISION_VAR).unwrap_or_else(|_| "unknown".into());
+    format!("pomnetf-bench {} ({revision})", env!("CARGO_PKG_VERSION"))
+}
+
 /// Runs the pipeline and writes `<out>/results.json`; returns the results.
 pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
     let started = Instant::now();
@@ -393,13 +406,8 @@ fn run_method(
         }
         None => None,
     };
-    let key = ResultKey {
-        cases: cases.clone(),
-        method,
-        field,
-        time_limit_s,
-        generator: format!("pomnetf-bench {}", env!("CARGO_PKG_VERSION")),
-    };
+    let key =
+        ResultKey { cases: cases.clone(), method, field, time_limit_s, generator: generator() };
     let path = opts.out_dir.join("results").join(format!("{}-{}.json", scene.name, method.name()));
     if let Some(stored) = std::fs::read(&path)
         .ok()
