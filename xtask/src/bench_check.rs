@@ -10,9 +10,9 @@
 //! - a path in the baseline but not in the run fails; a path not in the baseline is reported;
 //! - a path faster by more than the tolerance passes, with a hint to refresh the baseline.
 //!
-//! `--update` writes the run as the new baseline instead (after a deliberate speed change;
-//! commit it with the change). The figures come from the dev profile, the one CI builds for its
-//! tests; a baseline of another build profile is refused.
+//! `--update` writes the per-path median of three runs as the new baseline instead (after a
+//! deliberate speed change; commit it with the change). The figures come from the dev profile,
+//! the one CI builds for its tests; a baseline of another build profile is refused.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -46,6 +46,23 @@ pub(crate) struct Report {
     /// Only in the baseline: the machine and commit it was recorded on, in words.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) recorded: Option<String>,
+}
+
+/// Runs of `--update`, whose per-path median becomes the baseline.
+const UPDATE_RUNS: usize = 3;
+
+/// The first report with each path's figures replaced by those of the run with the median
+/// ratio for that path.
+fn median_report(mut runs: Vec<Report>) -> Report {
+    let mut base = runs.swap_remove(0);
+    for p in &mut base.paths {
+        let mut figures: Vec<PathFigure> = std::iter::once(p.clone())
+            .chain(runs.iter().flat_map(|r| r.paths.iter().find(|q| q.name == p.name).cloned()))
+            .collect();
+        figures.sort_by(|a, b| a.ratio.total_cmp(&b.ratio));
+        *p = figures[figures.len() / 2].clone();
+    }
+    base
 }
 
 /// The flags of `bench-check`.
@@ -280,7 +297,14 @@ pub(crate) fn bench_check(args: &[String], root: &Path) -> anyhow::Result<()> {
     let current =
         run_hotpaths(root, &out_dir.join("run.json"), flags.only.as_deref(), flags.rounds)?;
     if flags.update {
-        let mut base = current;
+        // The baseline is the per-path median of three runs, so that one noisy run does not
+        // set it.
+        let mut runs = vec![current];
+        for k in 1..UPDATE_RUNS {
+            let out = out_dir.join(format!("run{k}.json"));
+            runs.push(run_hotpaths(root, &out, flags.only.as_deref(), flags.rounds)?);
+        }
+        let mut base = median_report(runs);
         base.recorded = Some(recorded(root));
         let text = serde_json::to_string_pretty(&base).context("rendering JSON")? + "\n";
         crate::write(&baseline_path, &text)?;
@@ -394,6 +418,18 @@ mod tests {
         assert_eq!(rows[0].verdict, Verdict::Slower);
         assert_eq!(rows[1].verdict, Verdict::Missing);
         assert!(render(&rows, 1.5).contains("MISSING"));
+    }
+
+    #[test]
+    fn the_baseline_takes_each_paths_median_run() {
+        let runs = vec![
+            report(&[("a", 10.0), ("b", 1.0)]),
+            report(&[("a", 30.0), ("b", 3.0)]),
+            report(&[("a", 20.0), ("b", 2.0)]),
+        ];
+        let base = median_report(runs);
+        let ratios: Vec<f64> = base.paths.iter().map(|p| p.ratio).collect();
+        assert_eq!(ratios, [20.0, 2.0]);
     }
 
     #[test]
