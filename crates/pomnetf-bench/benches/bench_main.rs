@@ -1,18 +1,16 @@
 //! Criterion benches of planning with a trained field (STYLE.md §7).
 //!
-//! The field is trained once (about a minute) into `target/pomnetf/bench/tabletop-field` and
-//! reused; set `POMNETF_BENCH_FIELD=<checkpoint folder>` to bench another one.
+//! The field is trained once (about two minutes) into `target/pomnetf/bench/tabletop-field` and
+//! reused (`pomnetf_bench::fixture::bench_field`); set `POMNETF_BENCH_FIELD=<checkpoint folder>`
+//! to bench another one.
 
 use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use pomnetf_bench::cases::random_queries;
-use pomnetf_bench::fixture::trained_field;
+use pomnetf_bench::fixture::bench_field;
 use pomnetf_field::eval::FieldEvaluator;
-use pomnetf_field::train::TrainConfig;
-use pomnetf_geometry::dataset::DatasetConfig;
-use pomnetf_geometry::sample::PairSamplerConfig;
 use pomnetf_geometry::{AlwaysReachable, Object, Scene};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
@@ -23,19 +21,9 @@ use pomnetf_plan::{
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
-/// The bench field's checkpoint folder.
+/// The bench field's checkpoint folder ([`bench_field`]).
 fn field_dir(scene: &Scene, objects: &[Object]) -> PathBuf {
-    if let Some(dir) = std::env::var_os("POMNETF_BENCH_FIELD") {
-        return PathBuf::from(dir);
-    }
-    let dir =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/pomnetf/bench/tabletop-field");
-    let data =
-        DatasetConfig { tuples_per_object: 10_000, seed: 0, sampler: PairSamplerConfig::default() };
-    let train = TrainConfig { steps: 1500, max_seconds: 120.0, ..TrainConfig::default() };
-    trained_field(scene, objects, &AlwaysReachable, &data, &train, &dir, true)
-        .expect("the bench field trains");
-    dir
+    bench_field(scene, objects).expect("the bench field trains")
 }
 
 /// One object path by the flow of Eq. 13 on a trained tabletop field, over 32 seeded queries.

@@ -12,11 +12,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use pomnetf_bench::cases::random_queries;
-use pomnetf_bench::fixture::trained_field;
+use pomnetf_bench::fixture::bench_field;
 use pomnetf_field::eval::FieldEvaluator;
-use pomnetf_field::train::TrainConfig;
-use pomnetf_geometry::dataset::DatasetConfig;
-use pomnetf_geometry::sample::PairSamplerConfig;
 use pomnetf_geometry::{AlwaysReachable, Object, Scene};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
@@ -33,19 +30,7 @@ fn main() -> anyhow::Result<()> {
     let objects = vec![Object::builtin("004_sugar_box")?, Object::builtin("025_mug")?];
     let dir = match args.next() {
         Some(d) => PathBuf::from(d),
-        None => {
-            // The bench's field and settings (benches/bench_main.rs).
-            let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-                .join("../../target/pomnetf/bench/tabletop-field");
-            let data = DatasetConfig {
-                tuples_per_object: 10_000,
-                seed: 0,
-                sampler: PairSamplerConfig::default(),
-            };
-            let train = TrainConfig { steps: 1500, max_seconds: 120.0, ..TrainConfig::default() };
-            trained_field(&scene, &objects, &AlwaysReachable, &data, &train, &dir, true)?;
-            dir
-        }
+        None => bench_field(&scene, &objects)?,
     };
     let evaluator = FieldEvaluator::load(&dir)?;
     let robot = Robot::panda();

@@ -6,7 +6,8 @@ use anyhow::Context;
 use pomnetf_field::checkpoint;
 use pomnetf_field::train::{TrainConfig, TrainReport, train};
 use pomnetf_geometry::dataset::{self, Dataset, DatasetConfig};
-use pomnetf_geometry::{Object, Reachability, Scene};
+use pomnetf_geometry::sample::PairSamplerConfig;
+use pomnetf_geometry::{AlwaysReachable, Object, Reachability, Scene};
 
 /// The dataset at `path` when it was made from these inputs (scene, objects, reachability,
 /// settings), else a new one written there. Returns it and whether it was reused.
@@ -99,4 +100,25 @@ fn dataset_for_matches(
         && h.reachability == reach.identity()
         && h.objects.len() == objects.len()
         && h.objects.iter().zip(objects).all(|(e, o)| e.name == o.name && e.digest == o.digest())
+}
+
+/// The environment variable that points the planning benches at another checkpoint folder.
+pub const BENCH_FIELD_VAR: &str = "POMNETF_BENCH_FIELD";
+
+/// The field the planning benches (`object_path`, `omanip_plan`) and the `plan_timing`
+/// example plan with: the folder in [`BENCH_FIELD_VAR`] when set, else a field of `objects`
+/// on `scene` trained once (1500 steps or 120 s, 10 000 tuples per object) into
+/// `target/pomnetf/bench/<scene>-field` and reused.
+pub fn bench_field(scene: &Scene, objects: &[Object]) -> anyhow::Result<PathBuf> {
+    if let Some(dir) = std::env::var_os(BENCH_FIELD_VAR) {
+        return Ok(PathBuf::from(dir));
+    }
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../target/pomnetf/bench")
+        .join(format!("{}-field", scene.name));
+    let data =
+        DatasetConfig { tuples_per_object: 10_000, seed: 0, sampler: PairSamplerConfig::default() };
+    let train = TrainConfig { steps: 1500, max_seconds: 120.0, ..TrainConfig::default() };
+    trained_field(scene, objects, &AlwaysReachable, &data, &train, &dir, true)?;
+    Ok(dir)
 }

@@ -61,7 +61,7 @@
 use std::collections::HashSet;
 use std::time::Instant;
 
-use pomnetf_geometry::math::Isometry3;
+use pomnetf_geometry::math::{Isometry3, Vector3};
 use pomnetf_geometry::{Pose, PoseMetric, Real};
 use pomnetf_kinematics::collision::{CollisionWorkspace, check_q};
 use pomnetf_kinematics::ik::{self, IkWorkspace, TrajectoryFailureKind, TrajectoryOutcome};
@@ -307,6 +307,8 @@ pub fn omanip(
         ik_ws: IkWorkspace::new(problem.robot()),
         collision_ws: CollisionWorkspace::new(problem.robot()),
         tool_body: ToolBody::new(problem.robot()),
+        reach_center: problem.robot().reach_center(),
+        screen_ik: IkConfig { restarts: cfg.screen_restarts, ..cfg.ik.clone() },
         screened_out: HashSet::new(),
         rng: ChaCha8Rng::seed_from_u64(cfg.ik.seed),
     };
@@ -366,6 +368,10 @@ struct Ctx<'c, 'a> {
     ik_ws: IkWorkspace,
     collision_ws: CollisionWorkspace,
     tool_body: ToolBody,
+    /// `Robot::reach_center`, for the reach filter.
+    reach_center: Vector3<Real>,
+    /// The IK of the quick grasp screen: `ik` with `screen_restarts`.
+    screen_ik: IkConfig,
     /// `(grasp, last pose's bits)` that failed the full screen from home in this call.
     screened_out: HashSet<(usize, [u64; 6])>,
     rng: ChaCha8Rng,
@@ -524,12 +530,7 @@ impl Ctx<'_, '_> {
         // configuration seeds the second try at the first waypoint (the same IK branch).
         let seed_last: &[Real] = if continuing { &held.expect("continuing").q } else { &home };
         let quick = screen == Screen::Quick && !continuing;
-        let ik_cfg = if quick {
-            IkConfig { restarts: self.cfg.screen_restarts, ..self.cfg.ik.clone() }
-        } else {
-            self.cfg.ik.clone()
-        };
-        let Some(q_last) = self.free_ik(&targets[last], seed_last, &attached, &ik_cfg) else {
+        let Some(q_last) = self.free_ik(&targets[last], seed_last, &attached, quick) else {
             if quick && self.cfg.screen_restarts < self.cfg.ik.restarts {
                 return Ok(Tried::Deferred);
             }
@@ -543,7 +544,6 @@ impl Ctx<'_, '_> {
         // waypoint's solution, then from random configurations. A held grasp goes on from
         // exactly its configuration, once.
         let attempts = if continuing { 1 } else { self.cfg.first_waypoint_attempts };
-        let full_ik = self.cfg.ik.clone();
         let mut failure = Attempt::Unreachable;
         for attempt in 0..attempts {
             let seed = match attempt {
@@ -551,7 +551,7 @@ impl Ctx<'_, '_> {
                 1 => q_last.clone(),
                 _ => robot.random_q(&mut self.rng),
             };
-            let Some(q0) = self.free_ik(&targets[0], &seed, &attached, &full_ik) else {
+            let Some(q0) = self.free_ik(&targets[0], &seed, &attached, false) else {
                 continue;
             };
             if continuing && held.is_some_and(|h| h.q != q0) {
@@ -576,7 +576,7 @@ impl Ctx<'_, '_> {
     /// tool's rigid body touches an obstacle there, or the target is beyond the reach bound.
     fn end_blocked(&self, base_from_tool: &Isometry3<Real>) -> bool {
         let robot = self.problem.robot();
-        let reach = (base_from_tool.translation.vector - robot.reach_center()).norm();
+        let reach = (base_from_tool.translation.vector - self.reach_center).norm();
         reach > robot.reach_bound()
             || self
                 .tool_body
@@ -588,14 +588,16 @@ impl Ctx<'_, '_> {
                 .is_some()
     }
 
-    /// A collision-free IK solution (with the object attached) for one target from `seed`.
+    /// A collision-free IK solution (with the object attached) for one target from `seed`, with
+    /// the quick screen's IK when `screen`, the full one otherwise.
     fn free_ik(
         &mut self,
         target: &Isometry3<Real>,
         seed: &[Real],
         attached: &Attached<'_>,
-        ik_cfg: &IkConfig,
+        screen: bool,
     ) -> Option<Vec<Real>> {
+        let ik_cfg = if screen { &self.screen_ik } else { &self.cfg.ik };
         let problem = self.problem;
         let robot = problem.robot();
         let mut q = vec![0.0; robot.dof()];
