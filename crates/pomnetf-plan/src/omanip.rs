@@ -25,6 +25,14 @@
 //! [`OManipConfig::max_depth`] levels; the halves' motions are joined at p_c. Where the grasp
 //! changes at p_c the plan has a [`Regrasp`].
 //!
+//! Before those in-place rotations (an extension where the paper is silent, on by default with
+//! [`OManipConfig::split_on_path`]), decouple splits the path itself: the grasp that carried the
+//! object farthest along it keeps its motion up to a few waypoints before where it stopped (and
+//! before any collision of that motion), the object is set down there, and the rest of the same
+//! path is solved recursively from that configuration, with a regrasp where another grasp
+//! takes over. It needs no replanned object path, so it also serves baselines whose path
+//! function is a straight line.
+//!
 //! # Choices where the paper is silent
 //!
 //! - Alg. 1 as printed calls decouple inside the grasp loop, after each failing grasp; since
@@ -91,6 +99,16 @@ pub struct OManipConfig {
     /// Alg. 1's single in-place rotation at the start; more add the other in-place rotations at
     /// the start and then at the goal, tried when the earlier ones give no motion. Default: 4.
     pub decouple_candidates: usize,
+    /// Whether decouple first tries a split on the object path itself: at the waypoint where
+    /// the grasp that carried the object farthest along the path stopped, backed off by
+    /// [`OManipConfig::split_backoff`] waypoints, the object is set down and regrasped; the
+    /// first half is that prefix of the path, the second the rest of it (not replanned). Tried
+    /// before the in-place rotations, and only when that grasp carried the object past the
+    /// path's first waypoint and stopped before its last. Default: true.
+    pub split_on_path: bool,
+    /// Waypoints a path split backs off from where the farthest grasp stopped, so that the
+    /// regrasp pose is not at the edge of that grasp's reach. Default: 3.
+    pub split_backoff: usize,
     /// Largest translation between IK waypoints along the object path, m. Default: 0.01.
     pub waypoint_translation: Real,
     /// Largest rotation between IK waypoints, rad. Default: 0.05 (about 3 degrees).
@@ -153,6 +171,8 @@ impl Default for OManipConfig {
         OManipConfig {
             max_depth: 2,
             decouple_candidates: 4,
+            split_on_path: true,
+            split_backoff: 3,
             waypoint_translation: 0.01,
             waypoint_rotation: 0.05,
             max_joint_step: 0.3,
@@ -310,6 +330,7 @@ pub fn omanip(
         reach_center: problem.robot().reach_center(),
         screen_ik: IkConfig { restarts: cfg.screen_restarts, ..cfg.ik.clone() },
         screened_out: HashSet::new(),
+        partial: None,
         rng: ChaCha8Rng::seed_from_u64(cfg.ik.seed),
     };
     let res = ctx.solve(path, None, 0)?;
@@ -374,6 +395,9 @@ struct Ctx<'c, 'a> {
     screen_ik: IkConfig,
     /// `(grasp, last pose's bits)` that failed the full screen from home in this call.
     screened_out: HashSet<(usize, [u64; 6])>,
+    /// The longest motion the last [`Ctx::try_grasp`] found along a leading part of the dense
+    /// path, over its attempts, when it failed further on.
+    partial: Option<Partial>,
     rng: ChaCha8Rng,
 }
 
@@ -408,6 +432,15 @@ impl Ctx<'_, '_> {
             .into_iter()
             .chain((0..n_grasps).filter(|&g| Some(g) != held.map(|h| h.grasp)));
         let mut deferred = Vec::new();
+        // The grasp that carried the object farthest along the path, and how.
+        let mut farthest: Option<Partial> = None;
+        let mut note = |partial: Option<Partial>| {
+            if let Some(p) = partial
+                && p.joint_path.len() > farthest.as_ref().map_or(0, |f| f.joint_path.len())
+            {
+                farthest = Some(p);
+            }
+        };
         for grasp in order {
             if Instant::now() > self.deadline {
                 self.timed_out = true;
@@ -416,7 +449,7 @@ impl Ctx<'_, '_> {
             match self.try_grasp(&dense, grasp, held, Screen::Quick)? {
                 Tried::Solved(chain) => return Ok(Some(chain)),
                 Tried::Deferred => deferred.push(grasp),
-                Tried::Failed => {}
+                Tried::Failed => note(self.partial.take()),
             }
         }
         for grasp in deferred {
@@ -424,12 +457,21 @@ impl Ctx<'_, '_> {
                 self.timed_out = true;
                 return Ok(None);
             }
-            if let Tried::Solved(chain) = self.try_grasp(&dense, grasp, held, Screen::Full)? {
-                return Ok(Some(chain));
+            match self.try_grasp(&dense, grasp, held, Screen::Full)? {
+                Tried::Solved(chain) => return Ok(Some(chain)),
+                _ => note(self.partial.take()),
             }
         }
         if depth >= self.cfg.max_depth {
             return Ok(None);
+        }
+        if let Some(partial) = farthest.filter(|_| self.cfg.split_on_path) {
+            if let Some(chain) = self.split_on_path(&dense, partial, depth)? {
+                return Ok(Some(chain));
+            }
+            if self.timed_out {
+                return Ok(None);
+            }
         }
         let (start, goal) = (path[0], *path.last().expect("a path has poses"));
         let scene = self.problem.scene();
@@ -466,17 +508,77 @@ impl Ctx<'_, '_> {
     ) -> Result<Option<Chain>> {
         self.stats.decouples += 1;
         let Some(first_path) = self.replan_half(start, mid) else { return Ok(None) };
-        let Some(first) = self.solve(&first_path, held, depth + 1)? else { return Ok(None) };
-        let last = first.segments.last().expect("a chain has segments");
-        let held_mid = Held {
-            grasp: last.grasp.index,
-            q: last.joint_path.last().expect("a segment has waypoints").clone(),
+        let Some(first) = self.solve(&first_path, held, depth + 1)? else {
+            return Ok(None);
         };
+        let held_mid = chain_end(&first);
         let Some(second_path) = self.replan_half(mid, goal) else { return Ok(None) };
         let Some(second) = self.solve(&second_path, Some(&held_mid), depth + 1)? else {
             return Ok(None);
         };
         Ok(Some(join(first, second, mid)))
+    }
+
+    /// Decouple on the path itself: the farthest grasp's motion carries the object along the
+    /// first part of `dense` up to a waypoint `mid` (where it stopped, backed off, and before
+    /// any collision of its motion), the rest of the path from there is solved recursively
+    /// from that configuration, and the two joined (a regrasp at `mid` unless the same grasp
+    /// goes on).
+    fn split_on_path(
+        &mut self,
+        dense: &[Pose],
+        partial: Partial,
+        depth: usize,
+    ) -> Result<Option<Chain>> {
+        let problem = self.problem;
+        let obj_from_grasp = problem.grasps()[partial.grasp].obj_from_grasp;
+        let attached =
+            Attached { object: problem.object(), tool_from_obj: obj_from_grasp.inverse() };
+        // Its waypoints past the first collision (IK failures leave the prefix unchecked)
+        // are not kept; two tries.
+        let mut end = partial.joint_path.len();
+        let mut mid = None;
+        for _ in 0..2 {
+            let Some(m) = (end.saturating_sub(1)).checked_sub(self.cfg.split_backoff) else {
+                break;
+            };
+            if m < 1 || m + 1 >= dense.len() {
+                break;
+            }
+            match check_joint_path(
+                problem.robot(),
+                problem.scene(),
+                &partial.joint_path[..=m],
+                Some(&attached),
+                &self.cfg.path_check,
+            ) {
+                PathCheck::Valid => {
+                    mid = Some(m);
+                    break;
+                }
+                PathCheck::Invalid(f) => end = f.index,
+            }
+        }
+        let Some(mid) = mid else { return Ok(None) };
+        self.stats.decouples += 1;
+        self.stats.path_splits += 1;
+        let mut joint_path = partial.joint_path;
+        joint_path.truncate(mid + 1);
+        let first = Chain {
+            segments: vec![Segment {
+                grasp: problem.plan_grasp(partial.grasp),
+                object_path: dense[..=mid].to_vec(),
+                joint_path,
+                smoothed: false,
+            }],
+            regrasps: Vec::new(),
+            lead_transit: partial.lead_transit,
+        };
+        let held_mid = chain_end(&first);
+        let Some(second) = self.solve(&dense[mid..], Some(&held_mid), depth + 1)? else {
+            return Ok(None);
+        };
+        Ok(Some(join(first, second, &dense[mid])))
     }
 
     fn replan_half(&mut self, a: &Pose, b: &Pose) -> Option<Vec<Pose>> {
@@ -512,6 +614,7 @@ impl Ctx<'_, '_> {
         let attached =
             Attached { object: problem.object(), tool_from_obj: obj_from_grasp.inverse() };
         let continuing = held.is_some_and(|h| h.grasp == grasp);
+        self.partial = None;
         let last = targets.len() - 1;
         // No IK where the hand itself is in an obstacle or out of reach at an end.
         if !continuing && self.end_blocked(&targets[0]) || self.end_blocked(&targets[last]) {
@@ -570,6 +673,20 @@ impl Ctx<'_, '_> {
             Attempt::Transit => self.stats.transit_failures += 1,
         }
         Ok(Tried::Failed)
+    }
+
+    /// Keeps `joint_path` as the grasp's partial motion when longer than the one kept.
+    fn keep_partial(
+        &mut self,
+        grasp: usize,
+        joint_path: Vec<Vec<Real>>,
+        lead_transit: &Option<Vec<Vec<Real>>>,
+    ) {
+        if self.cfg.split_on_path
+            && joint_path.len() > self.partial.as_ref().map_or(1, |p| p.joint_path.len())
+        {
+            self.partial = Some(Partial { grasp, joint_path, lead_transit: lead_transit.clone() });
+        }
     }
 
     /// True when no configuration can put the tool at `base_from_tool` collision-free: the
@@ -654,6 +771,7 @@ impl Ctx<'_, '_> {
             TrajectoryOutcome::Solved(path) => path,
             TrajectoryOutcome::Failed(f) => {
                 self.stats.waypoints += f.index;
+                self.keep_partial(grasp, f.solved, &lead_transit);
                 return Ok(Err(match f.kind {
                     TrajectoryFailureKind::Unreachable { .. } => Attempt::Unreachable,
                     TrajectoryFailureKind::Jump { .. } => Attempt::Jump,
@@ -661,9 +779,13 @@ impl Ctx<'_, '_> {
             }
         };
         self.stats.waypoints += joint_path.len();
-        if let PathCheck::Invalid(_) =
+        if let PathCheck::Invalid(failure) =
             check_joint_path(robot, scene, &joint_path, Some(attached), &self.cfg.path_check)
         {
+            // Waypoints before the failing one (a segment's failure is at its end) are valid.
+            let mut prefix = joint_path;
+            prefix.truncate(failure.index);
+            self.keep_partial(grasp, prefix, &lead_transit);
             return Ok(Err(Attempt::Collision));
         }
         let segment = Segment {
@@ -674,6 +796,17 @@ impl Ctx<'_, '_> {
         };
         Ok(Ok(Chain { segments: vec![segment], regrasps: Vec::new(), lead_transit }))
     }
+}
+
+/// A grasp's motion along a leading part of a dense path (see [`Ctx::split_on_path`]).
+#[derive(Debug)]
+struct Partial {
+    grasp: usize,
+    /// The configurations of the path's first waypoints, continuous; collision-checked only
+    /// when the motion failed on a collision further on.
+    joint_path: Vec<Vec<Real>>,
+    /// The transit from the held configuration, when the grasp changes.
+    lead_transit: Option<Vec<Vec<Real>>>,
 }
 
 /// How hard the last-waypoint screen of a grasp tries (see the module doc).
@@ -703,6 +836,15 @@ enum Attempt {
     Jump,
     Collision,
     Transit,
+}
+
+/// The arm at the end of a chain: its last segment's grasp and configuration.
+fn chain_end(chain: &Chain) -> Held {
+    let last = chain.segments.last().expect("a chain has segments");
+    Held {
+        grasp: last.grasp.index,
+        q: last.joint_path.last().expect("a segment has waypoints").clone(),
+    }
 }
 
 /// The two halves' motions joined at `mid`: merged into one segment where the second goes on

@@ -229,6 +229,9 @@ pub struct OManipStats {
     pub transit_failures: usize,
     /// Calls of decouple (each splits one sub-problem at an intermediate pose).
     pub decouples: usize,
+    /// Of those, the splits on the object path itself, where the grasp that carried the
+    /// object farthest along it stopped (`OManipConfig::split_on_path`).
+    pub path_splits: usize,
     /// Deepest recursion level reached (0: the whole path).
     pub max_depth: usize,
     /// Object paths asked of the path function (the halves of decouple).

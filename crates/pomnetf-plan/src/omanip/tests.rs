@@ -236,3 +236,46 @@ fn grasps_with_the_hand_in_the_table_are_refused_before_ik_and_screening_loses_n
         assert!(!blocked(g, &s.object_path[0]) && !blocked(g, s.object_path.last().unwrap()));
     }
 }
+
+#[test]
+fn a_split_on_the_path_regrasps_where_the_farthest_grasp_stopped() {
+    use crate::plan::Plan;
+    use crate::validate::{PlanValidationConfig, check_plan};
+    use pomnetf_geometry::{Object, Scene};
+    use pomnetf_kinematics::Robot;
+    use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
+
+    // The cracker box carried straight across the cabinet's lower floor, turning over: no one
+    // grasp carries it all the way, and no in-place rotation at either end helps.
+    let scene = Scene::builtin("cabinet").unwrap();
+    let object = Object::builtin("003_cracker_box").unwrap();
+    let robot = Robot::panda();
+    let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
+    let start = Pose::new(0.549, -0.3335, 0.5599, 0.6851, 1.0078, 1.3586);
+    let goal = Pose::new(0.3537, -0.2266, 0.3239, -2.2798, 0.8297, -2.6294);
+    let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal).unwrap();
+    let path = [start, goal];
+    let run = |cfg: &OManipConfig| {
+        let deadline = Instant::now() + std::time::Duration::from_secs(30);
+        omanip(&problem, &path, &mut straight_path, cfg, deadline).unwrap()
+    };
+    let off = OManipConfig { split_on_path: false, ..OManipConfig::default() };
+    let outcome = run(&off);
+    assert!(
+        matches!(&outcome, OManipOutcome::Failed(f) if f.stats.path_splits == 0),
+        "{outcome:?}"
+    );
+    let outcome = run(&OManipConfig::default());
+    let OManipOutcome::Solved(solution) = outcome else { panic!("{outcome:?}") };
+    assert!(solution.stats.path_splits >= 1 && !solution.regrasps.is_empty(), "{solution:?}");
+    // Every regrasp pose is on the straight object path: the split keeps the path.
+    let metric = PoseMetric::default();
+    let on_path = |p: &Pose| {
+        (0..=1000).any(|k| metric.distance(&start.interpolate(&goal, k as Real / 1000.0), p) < 2e-3)
+    };
+    assert!(solution.regrasps.iter().all(|r| on_path(&r.pose)));
+    // The independent validator accepts the whole plan: segments, transits, the object path.
+    let plan = Plan::new("test", &problem, solution.segments, solution.regrasps);
+    let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
+    assert!(checked.is_ok(), "{checked:?}");
+}
