@@ -8,6 +8,7 @@ pub mod flow;
 pub mod omanip;
 pub mod plan;
 pub mod rmp;
+pub mod transit;
 pub mod validate;
 
 pub use error::{End, Error, PoseErrorKind, Result};
@@ -22,6 +23,7 @@ pub use plan::{
     PlanOutcome, PlanStats, Planner, Problem, Regrasp, Segment, SmoothingStats, Timings,
 };
 pub use rmp::{Fallback, RmpConfig, RmpReport, RmpStats, RmpStatus, poses_at, smooth_segment};
+pub use transit::TransitConfig;
 pub use validate::{
     ArmFailure, ContactRecord, ObjectPathFailure, ObjectPathStats, PlanFailure,
     PlanValidationConfig, PlanValidationStats, ValidationConfig, check_object_path, check_plan,

@@ -49,7 +49,11 @@
 //!   [`OManipConfig::transit_step`] per waypoint) from the last configuration of the first
 //!   grasp to the first of the next, with the hand free: checked against the scene and itself,
 //!   and the arm's links other than the hand against the object resting at p_c
-//!   ([`check_transit`]). Approach and retreat motions of the hand are not planned.
+//!   ([`crate::validate::check_transit`]). When that straight transit collides, one is
+//!   searched ([`crate::transit`]: RRT-Connect in joint space, [`OManipConfig::transit`]), but
+//!   only after the next grasp's own motion has passed, and at most
+//!   [`TransitConfig::max_searches`] times per call. Approach and retreat motions of the hand
+//!   are not planned.
 //! - For each grasp, the hand's own body (the links rigid with the tool frame,
 //!   [`ToolBody`]) must be clear of the obstacles at both ends of the path and both ends'
 //!   targets within the arm's reach bound, checked without IK; then the hand must reach the
@@ -76,16 +80,16 @@ use pomnetf_kinematics::ik::{self, IkWorkspace, TrajectoryFailureKind, Trajector
 use pomnetf_kinematics::{
     Attached, IkConfig, PathCheck, PathCheckConfig, ToolBody, check_joint_path,
 };
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
 use crate::plan::{FailureReason, OManipStats, Problem, Regrasp, Segment, SmoothingStats};
 use crate::rmp::{RmpConfig, poses_at, smooth_segment};
+use crate::transit::{TransitConfig, TransitProblem, search_transit, straight_transit};
 use crate::validate::{
     ObjectPathFailure, PlanValidationConfig, ValidationConfig, check_object_path, check_segment,
-    check_transit,
 };
 
 /// Settings of [`omanip`]; every default is documented.
@@ -119,6 +123,9 @@ pub struct OManipConfig {
     /// Largest change of any joint between the waypoints of a regrasp transit, rad or m.
     /// Default: 0.25.
     pub transit_step: Real,
+    /// The search for a regrasp transit when the straight one collides (see
+    /// [`crate::transit`]). Default: `TransitConfig::default()`.
+    pub transit: TransitConfig,
     /// IK solutions tried for the first waypoint of a grasp when the previous ones collide.
     /// Default: 4.
     pub first_waypoint_attempts: usize,
@@ -177,6 +184,7 @@ impl Default for OManipConfig {
             waypoint_rotation: 0.05,
             max_joint_step: 0.3,
             transit_step: 0.25,
+            transit: TransitConfig::default(),
             first_waypoint_attempts: 4,
             screen_restarts: 0,
             ik: IkConfig { restarts: 10, ..IkConfig::default() },
@@ -331,6 +339,7 @@ pub fn omanip(
         screen_ik: IkConfig { restarts: cfg.screen_restarts, ..cfg.ik.clone() },
         screened_out: HashSet::new(),
         partial: None,
+        searched_transits: 0,
         rng: ChaCha8Rng::seed_from_u64(cfg.ik.seed),
     };
     let res = ctx.solve(path, None, 0)?;
@@ -398,6 +407,8 @@ struct Ctx<'c, 'a> {
     /// The longest motion the last [`Ctx::try_grasp`] found along a leading part of the dense
     /// path, over its attempts, when it failed further on.
     partial: Option<Partial>,
+    /// Transits searched in this call ([`TransitConfig::max_searches`]).
+    searched_transits: usize,
     rng: ChaCha8Rng,
 }
 
@@ -466,7 +477,7 @@ impl Ctx<'_, '_> {
             return Ok(None);
         }
         if let Some(partial) = farthest.filter(|_| self.cfg.split_on_path) {
-            if let Some(chain) = self.split_on_path(&dense, partial, depth)? {
+            if let Some(chain) = self.split_on_path(&dense, partial, held, depth)? {
                 return Ok(Some(chain));
             }
             if self.timed_out {
@@ -527,7 +538,8 @@ impl Ctx<'_, '_> {
     fn split_on_path(
         &mut self,
         dense: &[Pose],
-        partial: Partial,
+        mut partial: Partial,
+        held: Option<&Held>,
         depth: usize,
     ) -> Result<Option<Chain>> {
         let problem = self.problem;
@@ -560,6 +572,16 @@ impl Ctx<'_, '_> {
             }
         }
         let Some(mid) = mid else { return Ok(None) };
+        if partial.transit_pending {
+            let (Some(h), Some(q0)) = (held, partial.joint_path.first()) else {
+                return Ok(None);
+            };
+            let q0 = q0.clone();
+            match self.search_transit(&dense[0], &h.q, &q0) {
+                Some(t) => partial.lead_transit = Some(t),
+                None => return Ok(None),
+            }
+        }
         self.stats.decouples += 1;
         self.stats.path_splits += 1;
         let mut joint_path = partial.joint_path;
@@ -681,12 +703,43 @@ impl Ctx<'_, '_> {
         grasp: usize,
         joint_path: Vec<Vec<Real>>,
         lead_transit: &Option<Vec<Vec<Real>>>,
+        transit_pending: bool,
     ) {
         if self.cfg.split_on_path
             && joint_path.len() > self.partial.as_ref().map_or(1, |p| p.joint_path.len())
         {
-            self.partial = Some(Partial { grasp, joint_path, lead_transit: lead_transit.clone() });
+            let lead_transit = lead_transit.clone();
+            self.partial = Some(Partial { grasp, joint_path, lead_transit, transit_pending });
         }
+    }
+
+    /// How a regrasp transit with the object resting at `rest` is checked.
+    fn transit_problem<'t>(&'t self, rest: &'t Pose) -> TransitProblem<'t> {
+        TransitProblem {
+            robot: self.problem.robot(),
+            scene: self.problem.scene(),
+            object: self.problem.object(),
+            rest,
+            step: self.cfg.transit_step,
+            path_check: &self.cfg.path_check,
+        }
+    }
+
+    /// A searched transit from `a` to `b` (the object resting at `rest`), within this call's
+    /// budget of searches.
+    fn search_transit(&mut self, rest: &Pose, a: &[Real], b: &[Real]) -> Option<Vec<Vec<Real>>> {
+        if self.searched_transits >= self.cfg.transit.max_searches {
+            return None;
+        }
+        self.searched_transits += 1;
+        self.stats.searched_transits += 1;
+        let cfg = self.cfg.transit.clone();
+        let mut rng = ChaCha8Rng::seed_from_u64(self.rng.random());
+        let found = search_transit(&self.transit_problem(rest), a, b, &cfg, &mut rng);
+        if found.is_some() {
+            self.stats.found_transits += 1;
+        }
+        found
     }
 
     /// True when no configuration can put the tool at `base_from_tool` collision-free: the
@@ -746,32 +799,26 @@ impl Ctx<'_, '_> {
     ) -> Result<std::result::Result<Chain, Attempt>> {
         let problem = self.problem;
         let (robot, scene) = (problem.robot(), problem.scene());
-        let lead_transit = match held {
-            Some(h) if h.grasp != grasp => {
-                let transit = transit_path(&h.q, q0, self.cfg.transit_step);
-                let rest = &dense[0];
-                let check = check_transit(
-                    robot,
-                    scene,
-                    problem.object(),
-                    rest,
-                    &transit,
-                    &self.cfg.path_check,
-                );
-                if check.is_err() {
-                    return Ok(Err(Attempt::Transit));
-                }
-                Some(transit)
+        // The straight transit from the held configuration when the grasp changes; when it
+        // collides, a searched one, but only once the grasp's own motion has passed (or
+        // carried the object part of the way, for a split), since searching costs more than
+        // the motion.
+        let mut lead_transit = None;
+        let mut transit_pending = false;
+        if let Some(h) = held.filter(|h| h.grasp != grasp) {
+            match straight_transit(&self.transit_problem(&dense[0]), &h.q, q0) {
+                Some(t) => lead_transit = Some(t),
+                None if self.cfg.transit.search => transit_pending = true,
+                None => return Ok(Err(Attempt::Transit)),
             }
-            _ => None,
-        };
+        }
         let trajectory =
             ik::solve_trajectory(robot, targets, q0, &self.cfg.ik, self.cfg.max_joint_step)?;
         let joint_path = match trajectory {
             TrajectoryOutcome::Solved(path) => path,
             TrajectoryOutcome::Failed(f) => {
                 self.stats.waypoints += f.index;
-                self.keep_partial(grasp, f.solved, &lead_transit);
+                self.keep_partial(grasp, f.solved, &lead_transit, transit_pending);
                 return Ok(Err(match f.kind {
                     TrajectoryFailureKind::Unreachable { .. } => Attempt::Unreachable,
                     TrajectoryFailureKind::Jump { .. } => Attempt::Jump,
@@ -785,8 +832,15 @@ impl Ctx<'_, '_> {
             // Waypoints before the failing one (a segment's failure is at its end) are valid.
             let mut prefix = joint_path;
             prefix.truncate(failure.index);
-            self.keep_partial(grasp, prefix, &lead_transit);
+            self.keep_partial(grasp, prefix, &lead_transit, transit_pending);
             return Ok(Err(Attempt::Collision));
+        }
+        if transit_pending {
+            let h = held.expect("a pending transit has a held configuration");
+            match self.search_transit(&dense[0], &h.q, q0) {
+                Some(t) => lead_transit = Some(t),
+                None => return Ok(Err(Attempt::Transit)),
+            }
         }
         let segment = Segment {
             grasp: problem.plan_grasp(grasp),
@@ -805,8 +859,10 @@ struct Partial {
     /// The configurations of the path's first waypoints, continuous; collision-checked only
     /// when the motion failed on a collision further on.
     joint_path: Vec<Vec<Real>>,
-    /// The transit from the held configuration, when the grasp changes.
+    /// The transit from the held configuration, when the grasp changes and it is known.
     lead_transit: Option<Vec<Vec<Real>>>,
+    /// The grasp changes and its straight transit collides: a transit is still to be found.
+    transit_pending: bool,
 }
 
 /// How hard the last-waypoint screen of a grasp tries (see the module doc).

@@ -227,6 +227,11 @@ pub struct OManipStats {
     pub collisions: usize,
     /// Attempts refused because the transit from the previous grasp's configuration failed.
     pub transit_failures: usize,
+    /// Regrasp transits searched (RRT-Connect in joint space) because the straight one
+    /// collided.
+    pub searched_transits: usize,
+    /// Of those, the ones found.
+    pub found_transits: usize,
     /// Calls of decouple (each splits one sub-problem at an intermediate pose).
     pub decouples: usize,
     /// Of those, the splits on the object path itself, where the grasp that carried the

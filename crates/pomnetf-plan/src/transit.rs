@@ -1,0 +1,245 @@
+//! Regrasp transits: the arm's motion in joint space from the configuration that lets go of the
+//! object to the one that takes it again, with the hand free and the object resting where it
+//! was set down.
+//!
+//! [`plan_transit`] tries the straight joint path first (what OManip always did); when that
+//! collides, a bidirectional RRT (RRT-Connect) in joint space between the two configurations,
+//! every edge checked like the straight path ([`check_transit`]: limits, continuity, the arm
+//! against the scene and itself, the links other than the hand against the resting object),
+//! then random shortcuts. The result is a polyline with at most `step` of any joint between
+//! waypoints, so the validator checks it as it checks a straight transit.
+
+use pomnetf_geometry::{Object, Pose, Real, Scene};
+use pomnetf_kinematics::{PathCheckConfig, Robot};
+use rand::Rng;
+use serde::Deserialize;
+
+use crate::omanip::transit_path;
+use crate::validate::check_transit;
+
+/// Settings of [`plan_transit`]'s search when the straight transit collides.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TransitConfig {
+    /// Whether to search at all (false: straight transits only, as Alg. 1 leaves it).
+    /// Default: true.
+    pub search: bool,
+    /// RRT-Connect iterations (random samples) per transit. Default: 200.
+    pub max_iterations: usize,
+    /// Largest change of any joint in one tree extension, rad or m. Default: 0.5.
+    pub extend_step: Real,
+    /// Random shortcut attempts on a found transit. Default: 30.
+    pub shortcut_attempts: usize,
+    /// Searched transits per OManip call at most (each costs up to `max_iterations` edge
+    /// checks), so that a hopeless regrasp cannot eat the time limit. Default: 24.
+    pub max_searches: usize,
+}
+
+impl Default for TransitConfig {
+    fn default() -> TransitConfig {
+        TransitConfig {
+            search: true,
+            max_iterations: 200,
+            extend_step: 0.5,
+            shortcut_attempts: 30,
+            max_searches: 24,
+        }
+    }
+}
+
+/// What the transit is between, and how it is checked.
+#[derive(Debug)]
+pub struct TransitProblem<'a> {
+    /// The arm.
+    pub robot: &'a Robot,
+    /// The obstacles.
+    pub scene: &'a Scene,
+    /// The object resting at `rest` during the transit.
+    pub object: &'a Object,
+    /// Where the object rests.
+    pub rest: &'a Pose,
+    /// Largest change of any joint between the transit's waypoints.
+    pub step: Real,
+    /// The joint path check.
+    pub path_check: &'a PathCheckConfig,
+}
+
+impl TransitProblem<'_> {
+    fn edge(&self, a: &[Real], b: &[Real]) -> Vec<Vec<Real>> {
+        transit_path(a, b, self.step)
+    }
+
+    fn edge_free(&self, a: &[Real], b: &[Real]) -> bool {
+        let path = self.edge(a, b);
+        check_transit(self.robot, self.scene, self.object, self.rest, &path, self.path_check)
+            .is_ok()
+    }
+}
+
+/// The straight transit from `a` to `b`, when it is collision-free.
+pub fn straight_transit(
+    problem: &TransitProblem<'_>,
+    a: &[Real],
+    b: &[Real],
+) -> Option<Vec<Vec<Real>>> {
+    let path = problem.edge(a, b);
+    check_transit(
+        problem.robot,
+        problem.scene,
+        problem.object,
+        problem.rest,
+        &path,
+        problem.path_check,
+    )
+    .is_ok()
+    .then_some(path)
+}
+
+/// A collision-free transit from `a` to `b` by RRT-Connect and shortcuts (the straight one is
+/// not tried here: see [`straight_transit`]); `None` when none was found in
+/// `cfg.max_iterations` samples.
+pub fn search_transit(
+    problem: &TransitProblem<'_>,
+    a: &[Real],
+    b: &[Real],
+    cfg: &TransitConfig,
+    rng: &mut impl Rng,
+) -> Option<Vec<Vec<Real>>> {
+    let mut trees = [Tree::new(a), Tree::new(b)];
+    // trees[0] grows from `a` when `flipped` is false.
+    let mut flipped = false;
+    for _ in 0..cfg.max_iterations {
+        let target = problem.robot.random_q(rng);
+        let (grow, other) = if flipped {
+            let [t0, t1] = &mut trees;
+            (t1, t0)
+        } else {
+            let [t0, t1] = &mut trees;
+            (t0, t1)
+        };
+        if let Some(new) = grow.extend(problem, &target, cfg.extend_step) {
+            let q_new = grow.nodes[new].q.clone();
+            if let Some(reached) = other.connect(problem, &q_new, cfg.extend_step) {
+                let (from_a, from_b) = if flipped { (reached, new) } else { (new, reached) };
+                let mut nodes = trees[0].path_to(from_a);
+                let mut back = trees[1].path_to(from_b);
+                back.reverse();
+                // The meeting configuration is in both halves.
+                nodes.extend(back.into_iter().skip(1));
+                shortcut(problem, &mut nodes, cfg.shortcut_attempts, rng);
+                return Some(densified(problem, &nodes));
+            }
+        }
+        flipped = !flipped;
+    }
+    None
+}
+
+struct Node {
+    q: Vec<Real>,
+    parent: Option<usize>,
+}
+
+struct Tree {
+    nodes: Vec<Node>,
+}
+
+impl Tree {
+    fn new(root: &[Real]) -> Tree {
+        Tree { nodes: vec![Node { q: root.to_vec(), parent: None }] }
+    }
+
+    fn nearest(&self, q: &[Real]) -> usize {
+        let d = |n: &Node| n.q.iter().zip(q).map(|(a, b)| (a - b) * (a - b)).sum::<Real>();
+        (0..self.nodes.len())
+            .min_by(|&i, &j| d(&self.nodes[i]).total_cmp(&d(&self.nodes[j])))
+            .expect("a tree has its root")
+    }
+
+    /// One step from the nearest node toward `target`; the new node's index when its edge is
+    /// free.
+    fn extend(
+        &mut self,
+        problem: &TransitProblem<'_>,
+        target: &[Real],
+        step: Real,
+    ) -> Option<usize> {
+        let near = self.nearest(target);
+        let from = &self.nodes[near].q;
+        let largest = from.iter().zip(target).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
+        if largest < 1e-12 {
+            return None;
+        }
+        let s = (step / largest).min(1.0);
+        let q: Vec<Real> = from.iter().zip(target).map(|(a, b)| a + (b - a) * s).collect();
+        if !problem.edge_free(from, &q) {
+            return None;
+        }
+        self.nodes.push(Node { q, parent: Some(near) });
+        Some(self.nodes.len() - 1)
+    }
+
+    /// Steps toward `target` until it is reached (its node's index) or an edge collides.
+    fn connect(
+        &mut self,
+        problem: &TransitProblem<'_>,
+        target: &[Real],
+        step: Real,
+    ) -> Option<usize> {
+        loop {
+            let new = self.extend(problem, target, step)?;
+            let q = &self.nodes[new].q;
+            let gap = q.iter().zip(target).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
+            if gap < 1e-12 {
+                // Exactly the target: the extension's last step has s = 1.
+                self.nodes[new].q = target.to_vec();
+                return Some(new);
+            }
+        }
+    }
+
+    /// The configurations from the root to node `i`.
+    fn path_to(&self, mut i: usize) -> Vec<Vec<Real>> {
+        let mut res = vec![self.nodes[i].q.clone()];
+        while let Some(p) = self.nodes[i].parent {
+            res.push(self.nodes[p].q.clone());
+            i = p;
+        }
+        res.reverse();
+        res
+    }
+}
+
+/// Random shortcuts: a free straight edge between two nodes replaces the nodes between.
+fn shortcut(
+    problem: &TransitProblem<'_>,
+    nodes: &mut Vec<Vec<Real>>,
+    attempts: usize,
+    rng: &mut impl Rng,
+) {
+    for _ in 0..attempts {
+        if nodes.len() < 3 {
+            return;
+        }
+        let i = rng.random_range(0..nodes.len() - 2);
+        let j = rng.random_range(i + 2..nodes.len());
+        if problem.edge_free(&nodes[i], &nodes[j]) {
+            nodes.drain(i + 1..j);
+        }
+    }
+}
+
+/// The polyline through `nodes` with at most `step` of any joint between waypoints; its ends
+/// are exactly the first and last node.
+fn densified(problem: &TransitProblem<'_>, nodes: &[Vec<Real>]) -> Vec<Vec<Real>> {
+    let mut res: Vec<Vec<Real>> = vec![nodes[0].clone()];
+    for w in nodes.windows(2) {
+        let mut edge = problem.edge(&w[0], &w[1]);
+        *edge.last_mut().expect("an edge has two ends") = w[1].clone();
+        res.extend(edge.into_iter().skip(1));
+    }
+    res
+}
+
+#[cfg(test)]
+mod tests;
