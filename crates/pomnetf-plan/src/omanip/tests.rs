@@ -259,13 +259,16 @@ fn a_split_on_the_path_regrasps_where_the_farthest_grasp_stopped() {
         let deadline = Instant::now() + std::time::Duration::from_secs(30);
         omanip(&problem, &path, &mut straight_path, cfg, deadline).unwrap()
     };
-    let off = OManipConfig { split_on_path: false, ..OManipConfig::default() };
+    // Straight transits only (a searched one lets an in-place rotation do it too).
+    let straight = crate::TransitConfig { search: false, ..Default::default() };
+    let on = OManipConfig { transit: straight, ..OManipConfig::default() };
+    let off = OManipConfig { split_on_path: false, ..on.clone() };
     let outcome = run(&off);
     assert!(
         matches!(&outcome, OManipOutcome::Failed(f) if f.stats.path_splits == 0),
         "{outcome:?}"
     );
-    let outcome = run(&OManipConfig::default());
+    let outcome = run(&on);
     let OManipOutcome::Solved(solution) = outcome else { panic!("{outcome:?}") };
     assert!(solution.stats.path_splits >= 1 && !solution.regrasps.is_empty(), "{solution:?}");
     // Every regrasp pose is on the straight object path: the split keeps the path.
@@ -275,6 +278,35 @@ fn a_split_on_the_path_regrasps_where_the_farthest_grasp_stopped() {
     };
     assert!(solution.regrasps.iter().all(|r| on_path(&r.pose)));
     // The independent validator accepts the whole plan: segments, transits, the object path.
+    let plan = Plan::new("test", &problem, solution.segments, solution.regrasps);
+    let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
+    assert!(checked.is_ok(), "{checked:?}");
+}
+
+#[test]
+fn plans_with_searched_transits_pass_the_validator() {
+    use crate::plan::Plan;
+    use crate::validate::{PlanValidationConfig, check_plan};
+    use pomnetf_geometry::{Object, Scene};
+    use pomnetf_kinematics::Robot;
+    use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
+
+    // The cabinet case above without path splits: the in-place rotations solve it once their
+    // regrasp transits are searched where the straight one collides.
+    let scene = Scene::builtin("cabinet").unwrap();
+    let object = Object::builtin("003_cracker_box").unwrap();
+    let robot = Robot::panda();
+    let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
+    let start = Pose::new(0.549, -0.3335, 0.5599, 0.6851, 1.0078, 1.3586);
+    let goal = Pose::new(0.3537, -0.2266, 0.3239, -2.2798, 0.8297, -2.6294);
+    let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal).unwrap();
+    let deadline = Instant::now() + std::time::Duration::from_secs(30);
+    let cfg = OManipConfig { split_on_path: false, ..OManipConfig::default() };
+    let outcome = omanip(&problem, &[start, goal], &mut straight_path, &cfg, deadline).unwrap();
+    let OManipOutcome::Solved(solution) = outcome else { panic!("{outcome:?}") };
+    let stats = solution.stats;
+    assert!(stats.found_transits >= 1 && stats.found_transits <= stats.searched_transits);
+    assert!(stats.searched_transits <= cfg.transit.max_searches, "{stats:?}");
     let plan = Plan::new("test", &problem, solution.segments, solution.regrasps);
     let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
     assert!(checked.is_ok(), "{checked:?}");
