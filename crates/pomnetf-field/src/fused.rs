@@ -9,9 +9,51 @@
 //! - [`softplus_reverse`]: `r = g sigmoid(beta z)`, the input gradient through the activation;
 //!   backward `dg = grad sigmoid(beta z)` and `dz = grad g beta s (1 - s)`, both fused. The
 //!   loss differentiates the reverse pass once, so this backward needs no backward itself.
+//!
+//! Each runs over rayon's threads in chunks (candle's own elementwise ops run on one thread,
+//! and these are the exp/log-heavy ones).
 
 use candle_core::backend::BackendStorage;
 use candle_core::{CpuStorage, CustomOp1, CustomOp2, CustomOp3, Layout, Result, Shape, Tensor};
+use rayon::prelude::*;
+
+/// Elements per parallel piece; smaller inputs run on the calling thread.
+const CHUNK: usize = 1 << 14;
+
+// The outputs are collected from indexed parallel iterators, which write into fresh capacity:
+// a zeroed buffer (`vec![0.0; n]`) would come from the allocator's zeroed pages instead of the
+// memory it retains, and the kernel clearing those pages cost more than the op itself.
+
+/// `f` of each element of `a`, over rayon's threads for large inputs.
+fn map1<T: Copy + Send + Sync>(a: &[T], f: impl Fn(T) -> T + Sync + Send) -> Vec<T> {
+    if a.len() <= CHUNK {
+        return a.iter().map(|&x| f(x)).collect();
+    }
+    a.par_iter().with_min_len(CHUNK).map(|&x| f(x)).collect()
+}
+
+/// `f` of each pair of elements of `a` and `b` (of one length).
+fn map2<T: Copy + Send + Sync>(a: &[T], b: &[T], f: impl Fn(T, T) -> T + Sync + Send) -> Vec<T> {
+    debug_assert_eq!(a.len(), b.len());
+    if a.len() <= CHUNK {
+        return a.iter().zip(b).map(|(&x, &y)| f(x, y)).collect();
+    }
+    a.par_iter().zip(b).with_min_len(CHUNK).map(|(&x, &y)| f(x, y)).collect()
+}
+
+/// `f` of each triple of elements of `a`, `b` and `c` (of one length).
+fn map3<T: Copy + Send + Sync>(
+    a: &[T],
+    b: &[T],
+    c: &[T],
+    f: impl Fn(T, T, T) -> T + Sync + Send,
+) -> Vec<T> {
+    debug_assert!(a.len() == b.len() && a.len() == c.len());
+    if a.len() <= CHUNK {
+        return a.iter().zip(b).zip(c).map(|((&x, &y), &z)| f(x, y, z)).collect();
+    }
+    a.par_iter().zip(b).zip(c).with_min_len(CHUNK).map(|((&x, &y), &z)| f(x, y, z)).collect()
+}
 
 /// The contiguous part of a storage slice a layout describes.
 fn contiguous<'a, T>(data: &'a [T], layout: &Layout, op: &'static str) -> Result<&'a [T]> {
@@ -46,25 +88,17 @@ impl CustomOp1 for Softplus {
             CpuStorage::F32(v) => {
                 let (b, inv) = (b as f32, 1.0 / b as f32);
                 let v = contiguous(v, layout, self.name())?;
-                CpuStorage::F32(
-                    v.iter()
-                        .map(|&z| {
-                            let bz = b * z;
-                            (bz.max(0.0) + (-bz.abs()).exp().ln_1p()) * inv
-                        })
-                        .collect(),
-                )
+                CpuStorage::F32(map1(v, |z| {
+                    let bz = b * z;
+                    (bz.max(0.0) + (-bz.abs()).exp().ln_1p()) * inv
+                }))
             }
             CpuStorage::F64(v) => {
                 let v = contiguous(v, layout, self.name())?;
-                CpuStorage::F64(
-                    v.iter()
-                        .map(|&z| {
-                            let bz = b * z;
-                            (bz.max(0.0) + (-bz.abs()).exp().ln_1p()) / b
-                        })
-                        .collect(),
-                )
+                CpuStorage::F64(map1(v, |z| {
+                    let bz = b * z;
+                    (bz.max(0.0) + (-bz.abs()).exp().ln_1p()) / b
+                }))
             }
             other => {
                 return Err(candle_core::Error::UnsupportedDTypeForOp(other.dtype(), self.name()));
@@ -101,11 +135,11 @@ impl CustomOp2 for Reverse {
             (CpuStorage::F32(g), CpuStorage::F32(z)) => {
                 let (g, z) = (contiguous(g, l1, self.name())?, contiguous(z, l2, self.name())?);
                 let b = b as f32;
-                CpuStorage::F32(g.iter().zip(z).map(|(&g, &z)| g * sigmoid32(b * z)).collect())
+                CpuStorage::F32(map2(g, z, |g, z| g * sigmoid32(b * z)))
             }
             (CpuStorage::F64(g), CpuStorage::F64(z)) => {
                 let (g, z) = (contiguous(g, l1, self.name())?, contiguous(z, l2, self.name())?);
-                CpuStorage::F64(g.iter().zip(z).map(|(&g, &z)| g * sigmoid64(b * z)).collect())
+                CpuStorage::F64(map2(g, z, |g, z| g * sigmoid64(b * z)))
             }
             (a, _) => {
                 return Err(candle_core::Error::UnsupportedDTypeForOp(a.dtype(), self.name()));
@@ -155,30 +189,18 @@ impl CustomOp3 for ReverseGradZ {
                 let (d, g, z) =
                     (contiguous(d, l1, name)?, contiguous(g, l2, name)?, contiguous(z, l3, name)?);
                 let b = b as f32;
-                CpuStorage::F32(
-                    d.iter()
-                        .zip(g)
-                        .zip(z)
-                        .map(|((&d, &g), &z)| {
-                            let s = sigmoid32(b * z);
-                            d * g * b * s * (1.0 - s)
-                        })
-                        .collect(),
-                )
+                CpuStorage::F32(map3(d, g, z, |d, g, z| {
+                    let s = sigmoid32(b * z);
+                    d * g * b * s * (1.0 - s)
+                }))
             }
             (CpuStorage::F64(d), CpuStorage::F64(g), CpuStorage::F64(z)) => {
                 let (d, g, z) =
                     (contiguous(d, l1, name)?, contiguous(g, l2, name)?, contiguous(z, l3, name)?);
-                CpuStorage::F64(
-                    d.iter()
-                        .zip(g)
-                        .zip(z)
-                        .map(|((&d, &g), &z)| {
-                            let s = sigmoid64(b * z);
-                            d * g * b * s * (1.0 - s)
-                        })
-                        .collect(),
-                )
+                CpuStorage::F64(map3(d, g, z, |d, g, z| {
+                    let s = sigmoid64(b * z);
+                    d * g * b * s * (1.0 - s)
+                }))
             }
             (a, _, _) => return Err(candle_core::Error::UnsupportedDTypeForOp(a.dtype(), name)),
         };

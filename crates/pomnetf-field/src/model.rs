@@ -174,6 +174,12 @@ impl TimeFieldNet {
         &self.device
     }
 
+    /// The Fourier matrix B as a constant: it is stored with the weights but not trained, so
+    /// no gradient flows into it (the backward skips the features' gradient entirely).
+    fn fixed_b(&self) -> Tensor {
+        self.fourier_b.detach()
+    }
+
     /// Shape codes `(n_objects, shape_dim)` of grouped objects.
     pub fn shape_codes(&self, shapes: &ShapeInput) -> Result<Tensor> {
         self.shape.forward(shapes)
@@ -184,7 +190,7 @@ impl TimeFieldNet {
         let n = batch.starts.dim(0)?;
         let poses = Tensor::cat(&[&batch.starts, &batch.goals], 0)?;
         let (features, angles) = self.pose_features(&poses)?;
-        let z = features.matmul(&self.fourier_b.t()?)?.affine(std::f64::consts::TAU, 0.0)?;
+        let z = features.matmul(&self.fixed_b().t()?)?.affine(std::f64::consts::TAU, 0.0)?;
         let (sin_z, cos_z) = (z.sin()?, z.cos()?);
         let fourier = Tensor::cat(&[&sin_z, &cos_z], 1)?;
         let (embedding, enc_cache) = self.encoder.forward_cached(&fourier)?;
@@ -274,10 +280,10 @@ impl TimeFieldNet {
     fn fourier_jet(&self, poses: &Tensor, rot_weight: f64) -> Result<Jet> {
         let (features, angles) = self.pose_features(poses)?;
         let tau2 = std::f64::consts::TAU;
-        let z = features.matmul(&self.fourier_b.t()?)?.affine(tau2, 0.0)?;
+        let z = features.matmul(&self.fixed_b().t()?)?.affine(tau2, 0.0)?;
         let norm = &self.normalization;
         let a = norm.angle_scale;
-        let b = &self.fourier_b;
+        let b = &self.fixed_b();
         // Position directions: dz/dx_i = 2 pi B[:, i] / scale, the same for every row.
         let rows = poses.dim(0)?;
         let j_pos = b
@@ -375,7 +381,7 @@ impl TimeFieldNet {
         let g_sin = g_fourier.narrow(1, 0, rows)?;
         let g_cos = g_fourier.narrow(1, rows, rows)?;
         let g_z = ((g_sin * cos_z)? - (g_cos * sin_z)?)?;
-        let g_features = g_z.matmul(&self.fourier_b)?.affine(std::f64::consts::TAU, 0.0)?;
+        let g_features = g_z.matmul(&self.fixed_b())?.affine(std::f64::consts::TAU, 0.0)?;
         let norm = &self.normalization;
         let g_position = g_features.narrow(1, 0, 3)?.affine(1.0 / norm.scale, 0.0)?;
         let g_sin_a = g_features.narrow(1, 3, 3)?;
