@@ -17,42 +17,67 @@ use candle_core::backend::BackendStorage;
 use candle_core::{CpuStorage, CustomOp1, CustomOp2, CustomOp3, Layout, Result, Shape, Tensor};
 use rayon::prelude::*;
 
-/// Elements per parallel piece; smaller inputs run on the calling thread.
+/// Elements per parallel chunk; smaller inputs run on the calling thread.
 const CHUNK: usize = 1 << 14;
 
-// The outputs are collected from indexed parallel iterators, which write into fresh capacity:
-// a zeroed buffer (`vec![0.0; n]`) would come from the allocator's zeroed pages instead of the
-// memory it retains, and the kernel clearing those pages cost more than the op itself.
-
-/// `f` of each element of `a`, over rayon's threads for large inputs.
-fn map1<T: Copy + Send + Sync>(a: &[T], f: impl Fn(T) -> T + Sync + Send) -> Vec<T> {
-    if a.len() <= CHUNK {
-        return a.iter().map(|&x| f(x)).collect();
-    }
-    a.par_iter().with_min_len(CHUNK).map(|&x| f(x)).collect()
+/// An output buffer of `n` elements, filled explicitly: a zeroed allocation (`vec![0.0; n]`)
+/// may come from fresh OS pages rather than the memory the allocator retains.
+fn output<T: Copy + Default>(n: usize) -> Vec<T> {
+    let mut out = Vec::with_capacity(n);
+    out.resize(n, T::default());
+    out
 }
 
-/// `f` of each pair of elements of `a` and `b` (of one length).
-fn map2<T: Copy + Send + Sync>(a: &[T], b: &[T], f: impl Fn(T, T) -> T + Sync + Send) -> Vec<T> {
+// `kernel` writes one chunk of the output from the same chunk of the inputs: one plain loop,
+// which the compiler vectorizes (the f32 exp and log1p below are branch-free for that reason).
+
+/// `kernel` over `a` in chunks, over rayon's threads for large inputs.
+fn map1<T: Copy + Send + Sync + Default>(
+    a: &[T],
+    kernel: impl Fn(&mut [T], &[T]) + Sync,
+) -> Vec<T> {
+    let mut out = output(a.len());
+    if a.len() <= CHUNK {
+        kernel(&mut out, a);
+    } else {
+        out.par_chunks_mut(CHUNK).zip(a.par_chunks(CHUNK)).for_each(|(o, a)| kernel(o, a));
+    }
+    out
+}
+
+/// `kernel` over `a` and `b` (of one length) in chunks.
+fn map2<T: Copy + Send + Sync + Default>(
+    a: &[T],
+    b: &[T],
+    kernel: impl Fn(&mut [T], &[T], &[T]) + Sync,
+) -> Vec<T> {
     debug_assert_eq!(a.len(), b.len());
+    let mut out = output(a.len());
     if a.len() <= CHUNK {
-        return a.iter().zip(b).map(|(&x, &y)| f(x, y)).collect();
+        kernel(&mut out, a, b);
+    } else {
+        let inputs = a.par_chunks(CHUNK).zip(b.par_chunks(CHUNK));
+        out.par_chunks_mut(CHUNK).zip(inputs).for_each(|(o, (a, b))| kernel(o, a, b));
     }
-    a.par_iter().zip(b).with_min_len(CHUNK).map(|(&x, &y)| f(x, y)).collect()
+    out
 }
 
-/// `f` of each triple of elements of `a`, `b` and `c` (of one length).
-fn map3<T: Copy + Send + Sync>(
+/// `kernel` over `a`, `b` and `c` (of one length) in chunks.
+fn map3<T: Copy + Send + Sync + Default>(
     a: &[T],
     b: &[T],
     c: &[T],
-    f: impl Fn(T, T, T) -> T + Sync + Send,
+    kernel: impl Fn(&mut [T], &[T], &[T], &[T]) + Sync,
 ) -> Vec<T> {
     debug_assert!(a.len() == b.len() && a.len() == c.len());
+    let mut out = output(a.len());
     if a.len() <= CHUNK {
-        return a.iter().zip(b).zip(c).map(|((&x, &y), &z)| f(x, y, z)).collect();
+        kernel(&mut out, a, b, c);
+    } else {
+        let inputs = a.par_chunks(CHUNK).zip(b.par_chunks(CHUNK)).zip(c.par_chunks(CHUNK));
+        out.par_chunks_mut(CHUNK).zip(inputs).for_each(|(o, ((a, b), c))| kernel(o, a, b, c));
     }
-    a.par_iter().zip(b).zip(c).with_min_len(CHUNK).map(|((&x, &y), &z)| f(x, y, z)).collect()
+    out
 }
 
 /// The contiguous part of a storage slice a layout describes.
@@ -63,8 +88,42 @@ fn contiguous<'a, T>(data: &'a [T], layout: &Layout, op: &'static str) -> Result
     }
 }
 
+/// `e^x` in f32 without libm's call, so that the loops vectorize: `x = n ln 2 + r` with
+/// `|r| <= ln 2 / 2`, `e^r` by its degree-6 Taylor polynomial (relative error under 3e-7,
+/// tested), times `2^n` built in the exponent bits. `x` is clamped to [-87, 88], where `e^x`
+/// is a normal f32.
+#[inline(always)]
+fn exp32(x: f32) -> f32 {
+    let x = x.clamp(-87.0, 88.0);
+    // Round to nearest by adding and removing 1.5 * 2^23 (no libm `roundf` call).
+    const SHIFT: f32 = 12_582_912.0;
+    let n = (x * std::f32::consts::LOG2_E + SHIFT) - SHIFT;
+    // ln 2 in two parts, so that r keeps its low bits.
+    let r = (x - n * 0.693_145_75) - n * 1.428_606_8e-6;
+    let p = 1.0
+        + r * (1.0
+            + r * (0.5
+                + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0 + r * (1.0 / 720.0))))));
+    p * f32::from_bits(((n as i32 + 127) as u32) << 23)
+}
+
+/// `ln(1 + y)` for `y` in [0, 1] (the softplus' `log1p(exp(-|bz|))`) in f32 without libm:
+/// `2 atanh(t)` with `t = y / (2 + y)` in [0, 1/3], by its odd series to `t^13` (relative
+/// error under 3e-7, tested; no cancellation for small `y`).
+#[inline(always)]
+fn ln_1p_unit32(y: f32) -> f32 {
+    let t = y / (2.0 + y);
+    let t2 = t * t;
+    let series = 1.0
+        + t2 * (1.0 / 3.0
+            + t2 * (1.0 / 5.0
+                + t2 * (1.0 / 7.0 + t2 * (1.0 / 9.0 + t2 * (1.0 / 11.0 + t2 * (1.0 / 13.0))))));
+    2.0 * t * series
+}
+
+#[inline(always)]
 fn sigmoid32(x: f32) -> f32 {
-    1.0 / (1.0 + (-x).exp())
+    1.0 / (1.0 + exp32(-x))
 }
 
 fn sigmoid64(x: f64) -> f64 {
@@ -88,16 +147,20 @@ impl CustomOp1 for Softplus {
             CpuStorage::F32(v) => {
                 let (b, inv) = (b as f32, 1.0 / b as f32);
                 let v = contiguous(v, layout, self.name())?;
-                CpuStorage::F32(map1(v, |z| {
-                    let bz = b * z;
-                    (bz.max(0.0) + (-bz.abs()).exp().ln_1p()) * inv
+                CpuStorage::F32(map1(v, |o, z| {
+                    for (o, &z) in o.iter_mut().zip(z) {
+                        let bz = b * z;
+                        *o = (bz.max(0.0) + ln_1p_unit32(exp32(-bz.abs()))) * inv;
+                    }
                 }))
             }
             CpuStorage::F64(v) => {
                 let v = contiguous(v, layout, self.name())?;
-                CpuStorage::F64(map1(v, |z| {
-                    let bz = b * z;
-                    (bz.max(0.0) + (-bz.abs()).exp().ln_1p()) / b
+                CpuStorage::F64(map1(v, |o, z| {
+                    for (o, &z) in o.iter_mut().zip(z) {
+                        let bz = b * z;
+                        *o = (bz.max(0.0) + (-bz.abs()).exp().ln_1p()) / b;
+                    }
                 }))
             }
             other => {
@@ -135,11 +198,19 @@ impl CustomOp2 for Reverse {
             (CpuStorage::F32(g), CpuStorage::F32(z)) => {
                 let (g, z) = (contiguous(g, l1, self.name())?, contiguous(z, l2, self.name())?);
                 let b = b as f32;
-                CpuStorage::F32(map2(g, z, |g, z| g * sigmoid32(b * z)))
+                CpuStorage::F32(map2(g, z, |o, g, z| {
+                    for (o, (&g, &z)) in o.iter_mut().zip(g.iter().zip(z)) {
+                        *o = g * sigmoid32(b * z);
+                    }
+                }))
             }
             (CpuStorage::F64(g), CpuStorage::F64(z)) => {
                 let (g, z) = (contiguous(g, l1, self.name())?, contiguous(z, l2, self.name())?);
-                CpuStorage::F64(map2(g, z, |g, z| g * sigmoid64(b * z)))
+                CpuStorage::F64(map2(g, z, |o, g, z| {
+                    for (o, (&g, &z)) in o.iter_mut().zip(g.iter().zip(z)) {
+                        *o = g * sigmoid64(b * z);
+                    }
+                }))
             }
             (a, _) => {
                 return Err(candle_core::Error::UnsupportedDTypeForOp(a.dtype(), self.name()));
@@ -189,17 +260,21 @@ impl CustomOp3 for ReverseGradZ {
                 let (d, g, z) =
                     (contiguous(d, l1, name)?, contiguous(g, l2, name)?, contiguous(z, l3, name)?);
                 let b = b as f32;
-                CpuStorage::F32(map3(d, g, z, |d, g, z| {
-                    let s = sigmoid32(b * z);
-                    d * g * b * s * (1.0 - s)
+                CpuStorage::F32(map3(d, g, z, |o, d, g, z| {
+                    for (o, ((&d, &g), &z)) in o.iter_mut().zip(d.iter().zip(g).zip(z)) {
+                        let s = sigmoid32(b * z);
+                        *o = d * g * b * s * (1.0 - s);
+                    }
                 }))
             }
             (CpuStorage::F64(d), CpuStorage::F64(g), CpuStorage::F64(z)) => {
                 let (d, g, z) =
                     (contiguous(d, l1, name)?, contiguous(g, l2, name)?, contiguous(z, l3, name)?);
-                CpuStorage::F64(map3(d, g, z, |d, g, z| {
-                    let s = sigmoid64(b * z);
-                    d * g * b * s * (1.0 - s)
+                CpuStorage::F64(map3(d, g, z, |o, d, g, z| {
+                    for (o, ((&d, &g), &z)) in o.iter_mut().zip(d.iter().zip(g).zip(z)) {
+                        let s = sigmoid64(b * z);
+                        *o = d * g * b * s * (1.0 - s);
+                    }
                 }))
             }
             (a, _, _) => return Err(candle_core::Error::UnsupportedDTypeForOp(a.dtype(), name)),

@@ -65,3 +65,30 @@ fn fused_ops_equal_their_definitions_in_both_precisions() {
         }
     }
 }
+
+/// The f32 exp and log1p against f64 libm over their ranges.
+#[test]
+fn the_f32_exp_and_log1p_are_within_3e_7_relative() {
+    let mut worst = (0.0f64, 0.0f64);
+    for i in 0..=200_000 {
+        let x = -87.0 + 175.0 * i as f64 / 200_000.0;
+        let got = exp32(x as f32) as f64;
+        let want = (x as f32 as f64).exp();
+        worst.0 = worst.0.max(((got - want) / want).abs());
+    }
+    for i in 0..=100_000 {
+        let y = i as f64 / 100_000.0;
+        let y32 = y as f32;
+        let got = ln_1p_unit32(y32) as f64;
+        let want = (y32 as f64).ln_1p();
+        if want > 0.0 {
+            worst.1 = worst.1.max(((got - want) / want).abs());
+        }
+    }
+    assert!(worst.0 < 3e-7 && worst.1 < 3e-7, "{worst:?}");
+    // Tiny arguments keep their precision (no cancellation).
+    let y = 1e-20f32;
+    assert!(((ln_1p_unit32(y) / y) - 1.0).abs() < 1e-6);
+    // Clamped, not infinite or zero, at the ends.
+    assert!(exp32(-1000.0) > 0.0 && exp32(1000.0).is_finite());
+}
