@@ -62,7 +62,8 @@ pub struct TrainConfig {
     pub batch_size: usize,
     /// Initial learning rate. Default: 1e-3.
     pub lr: f64,
-    /// Learning rate at the last step (cosine decay). Default: 1e-4.
+    /// Learning rate at the end of the run (cosine decay over the run's share, see
+    /// [`run_share`]). Default: 1e-4.
     pub lr_final: f64,
     /// AdamW weight decay. Default: 0.0.
     pub weight_decay: f64,
@@ -72,10 +73,11 @@ pub struct TrainConfig {
     /// metric's units (m^2). Default: 1e-3 (P-NTFields).
     pub viscosity: f64,
     /// Progressive schedule: the target is `alpha S* + (1 - alpha) s_const`, alpha rising
-    /// linearly from `alpha_start` to 1 over the first `alpha_ramp` share of the steps.
+    /// linearly from `alpha_start` to 1 over the first `alpha_ramp` share of the run (of its
+    /// steps or its seconds, whichever is further along: [`run_share`]).
     /// Default: 0.5 (ntfields ignores it and uses 1).
     pub alpha_start: f64,
-    /// Share of the steps over which alpha rises. Default: 0.5.
+    /// Share of the run over which alpha rises. Default: 0.5.
     pub alpha_ramp: f64,
     /// Share of the tuples held out for validation. Default: 0.05.
     pub validation_fraction: f64,
@@ -289,7 +291,12 @@ pub fn train(
     let mut step = start_step;
     let mut indices = vec![0usize; cfg.batch_size];
     while step < cfg.steps && seconds_before + started.elapsed().as_secs_f64() < cfg.max_seconds {
-        let progress_share = step as f64 / cfg.steps.max(1) as f64;
+        let progress_share = run_share(
+            step,
+            seconds_before + started.elapsed().as_secs_f64(),
+            cfg.steps,
+            cfg.max_seconds,
+        );
         let lr = lr_scale
             * (cfg.lr_final
                 + 0.5
@@ -390,6 +397,18 @@ fn finite_tuple(data: &Dataset, i: usize) -> bool {
         && data.at_goal[i].speed.is_finite()
         && data.at_start[i].speed > 0.0
         && data.at_goal[i].speed > 0.0
+}
+
+/// How far a run is through its budget, in [0, 1]: the larger of the steps' share and the
+/// seconds' share, so that the schedules (learning rate, progressive alpha) run their course
+/// whichever budget ends the run. A profile that caps a run by time with a large step count
+/// (the quick profile: 100 000 steps, 290 s) would otherwise end with its schedules barely
+/// begun.
+pub fn run_share(step: usize, seconds: f64, steps: usize, max_seconds: f64) -> f64 {
+    let by_steps = step as f64 / steps.max(1) as f64;
+    let by_time =
+        if max_seconds.is_finite() && max_seconds > 0.0 { seconds / max_seconds } else { 0.0 };
+    by_steps.max(by_time).clamp(0.0, 1.0)
 }
 
 /// The progressive target `alpha S* + (1 - alpha) s_const`, at least `floor`.

@@ -202,6 +202,7 @@ impl OManipConfig {
             ("omanip.waypoint_rotation", self.waypoint_rotation),
             ("omanip.max_joint_step", self.max_joint_step),
             ("omanip.transit_step", self.transit_step),
+            ("omanip.transit.extend_step", self.transit.extend_step),
             ("omanip.path_check.resolution", self.path_check.resolution),
             ("omanip.path_check.max_joint_step", self.path_check.max_joint_step),
         ] {

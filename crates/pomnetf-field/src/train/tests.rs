@@ -335,3 +335,16 @@ fn bad_inputs_are_clear_errors() {
     names.sort();
     assert_eq!(names, ["field.safetensors", "field.toml", "loss.csv"]);
 }
+
+/// The schedules follow whichever budget ends the run: a time-capped run with a large step
+/// count still decays its learning rate and completes its progressive ramp.
+#[test]
+fn the_run_share_is_the_further_of_steps_and_seconds() {
+    assert_eq!(run_share(0, 0.0, 4000, 290.0), 0.0);
+    assert!((run_share(2000, 10.0, 4000, 290.0) - 0.5).abs() < 1e-12);
+    assert!((run_share(2700, 145.0, 100_000, 290.0) - 0.5).abs() < 1e-12);
+    assert_eq!(run_share(5000, 1.0, 4000, 290.0), 1.0);
+    assert_eq!(run_share(10, 400.0, 100_000, 290.0), 1.0);
+    // No time budget: steps alone.
+    assert!((run_share(1000, 1e9, 4000, f64::INFINITY) - 0.25).abs() < 1e-12);
+}

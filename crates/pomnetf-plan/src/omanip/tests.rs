@@ -126,6 +126,9 @@ fn settings_out_of_range_are_refused() {
     assert!(cfg.check().is_err());
     let cfg = OManipConfig { decouple_candidates: 0, ..OManipConfig::default() };
     assert!(cfg.check().unwrap_err().to_string().contains("omanip.decouple_candidates"));
+    let transit = crate::TransitConfig { extend_step: -0.1, ..Default::default() };
+    let cfg = OManipConfig { transit, ..OManipConfig::default() };
+    assert!(cfg.check().unwrap_err().to_string().contains("omanip.transit.extend_step"));
     OManipConfig::default().check().unwrap();
 }
 
