@@ -135,6 +135,11 @@ pub fn search_transit(
     None
 }
 
+/// The largest change of any joint between `a` and `b`.
+fn max_abs_diff(a: &[Real], b: &[Real]) -> Real {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, Real::max)
+}
+
 struct Node {
     q: Vec<Real>,
     parent: Option<usize>,
@@ -166,7 +171,7 @@ impl Tree {
     ) -> Option<usize> {
         let near = self.nearest(target);
         let from = &self.nodes[near].q;
-        let largest = from.iter().zip(target).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
+        let largest = max_abs_diff(from, target);
         if largest < 1e-12 {
             return None;
         }
@@ -189,8 +194,7 @@ impl Tree {
         loop {
             let new = self.extend(problem, target, step)?;
             let q = &self.nodes[new].q;
-            let gap = q.iter().zip(target).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
-            if gap < 1e-12 {
+            if max_abs_diff(q, target) < 1e-12 {
                 // Exactly the target: the extension's last step has s = 1.
                 self.nodes[new].q = target.to_vec();
                 return Some(new);

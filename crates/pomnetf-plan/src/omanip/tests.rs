@@ -284,25 +284,8 @@ fn a_split_on_the_path_regrasps_where_the_farthest_grasp_stopped() {
     let plan = Plan::new("test", &problem, solution.segments, solution.regrasps);
     let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
     assert!(checked.is_ok(), "{checked:?}");
-}
-
-#[test]
-fn plans_with_searched_transits_pass_the_validator() {
-    use crate::plan::Plan;
-    use crate::validate::{PlanValidationConfig, check_plan};
-    use pomnetf_geometry::{Object, Scene};
-    use pomnetf_kinematics::Robot;
-    use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
-
-    // The cabinet case above without path splits: the in-place rotations solve it once their
-    // regrasp transits are searched where the straight one collides.
-    let scene = Scene::builtin("cabinet").unwrap();
-    let object = Object::builtin("003_cracker_box").unwrap();
-    let robot = Robot::panda();
-    let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
-    let start = Pose::new(0.549, -0.3335, 0.5599, 0.6851, 1.0078, 1.3586);
-    let goal = Pose::new(0.3537, -0.2266, 0.3239, -2.2798, 0.8297, -2.6294);
-    let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal).unwrap();
+    // Without path splits the in-place rotations solve it too once their regrasp transits are
+    // searched where the straight one collides; that plan passes the validator as well.
     let deadline = Instant::now() + std::time::Duration::from_secs(30);
     let cfg = OManipConfig { split_on_path: false, ..OManipConfig::default() };
     let outcome = omanip(&problem, &[start, goal], &mut straight_path, &cfg, deadline).unwrap();
