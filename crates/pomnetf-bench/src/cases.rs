@@ -32,6 +32,21 @@ pub fn random_queries(
     seed: u64,
     min_separation: Real,
 ) -> Vec<Query> {
+    random_queries_where(scene, objects, reach, n, seed, min_separation, &mut |_, _| true)
+}
+
+/// [`random_queries`] whose start and goal also pass `accept(object index, pose)`: for example
+/// that the arm can hold the object there ([`pomnetf_plan::hold_at`]). `accept` is asked only
+/// about poses that are otherwise valid, the start before its goal is drawn.
+pub fn random_queries_where(
+    scene: &Scene,
+    objects: &[Object],
+    reach: &(impl Reachability + ?Sized),
+    n: usize,
+    seed: u64,
+    min_separation: Real,
+    accept: &mut dyn FnMut(usize, &Pose) -> bool,
+) -> Vec<Query> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut res = Vec::with_capacity(n);
     if objects.is_empty() {
@@ -44,10 +59,13 @@ pub fn random_queries(
             let Some((start, _)) = valid_pose(scene, object, reach, POSE_ATTEMPTS, &mut rng) else {
                 break;
             };
+            if !accept(k, &start) {
+                continue;
+            }
             let Some((goal, _)) = valid_pose(scene, object, reach, POSE_ATTEMPTS, &mut rng) else {
                 break;
             };
-            if start.translation_distance(&goal) >= min_separation {
+            if start.translation_distance(&goal) >= min_separation && accept(k, &goal) {
                 res.push(Query { object: k, start, goal });
                 break;
             }

@@ -83,6 +83,15 @@ pub struct CaseSettings {
     pub min_separation: Real,
     /// Seed of the cases.
     pub seed: u64,
+    /// Whether the Panda must hold the object at each start and goal: some grasp with a
+    /// collision-free IK solution there ([`pomnetf_plan::hold_at`]), not only its center
+    /// within reach (the reachability map). Default: true.
+    #[serde(default = "held_ends_default")]
+    pub held_ends: bool,
+}
+
+fn held_ends_default() -> bool {
+    true
 }
 
 /// The planners' settings.

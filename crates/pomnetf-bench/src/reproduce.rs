@@ -24,14 +24,18 @@ use pomnetf_field::eval::FieldEvaluator;
 use pomnetf_geometry::dataset::{self, DatasetConfig};
 use pomnetf_geometry::math::Real;
 use pomnetf_geometry::sample::PairSamplerConfig;
-use pomnetf_geometry::{Object, Reachability, Scene};
+use pomnetf_geometry::{Object, Pose, Reachability, Scene};
 use pomnetf_kinematics::Robot;
-use pomnetf_kinematics::grasp::{Grasp, GraspConfig, Gripper, cached_grasps};
+use pomnetf_kinematics::grasp::{Grasp, GraspConfig, Gripper, cache_key, cached_grasps};
 use pomnetf_kinematics::reach::{ReachConfig, ReachMap};
-use pomnetf_plan::{FieldPlanner, FieldPlannerConfig, Limits, PlanOutcome, Planner, Problem};
+use pomnetf_plan::{
+    FieldPlanner, FieldPlannerConfig, HoldConfig, Limits, PlanOutcome, Planner, Problem, hold_at,
+};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::cases::{Query, random_queries};
+use crate::cases::{Query, random_queries_where};
 use crate::fixture::trained_field;
 use crate::profile::{Method, Profile, resolve_objects};
 
@@ -174,6 +178,9 @@ pub struct CaseFile {
     pub scene_digest: String,
     /// The reachability the poses were checked with ([`Reachability::identity`]).
     pub reachability: String,
+    /// How the arm's hold at both ends was checked ([`crate::profile::CaseSettings::held_ends`]): the robot,
+    /// the grasps and the check's settings, or `"not checked"`.
+    pub held_ends: String,
     /// Object names (index order of `Query::object`) with their digests and whether seen.
     pub objects: Vec<CaseObject>,
     /// The settings they were drawn with.
@@ -258,7 +265,7 @@ pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
             &cache.join("reach"),
             opts.progress,
         )?;
-        let cases = case_file(opts, &scene, &seen, &unseen, &reach)?;
+        let cases = case_file(opts, &scene, &robot, &seen, &unseen, &grasps, &reach)?;
         let mut scene_res = SceneResults {
             scene: scene.name.clone(),
             cases: cases.queries.len(),
@@ -327,14 +334,36 @@ pub fn machine() -> String {
 }
 
 /// The scene's cases: the stored ones when drawn from the same inputs, else drawn and stored.
+/// `grasps` are those of `seen` then `unseen`, in order.
 fn case_file(
     opts: &RunOptions,
     scene: &Scene,
+    robot: &Robot,
     seen: &[Object],
     unseen: &[Object],
+    grasps: &[Vec<Grasp>],
     reach: &dyn Reachability,
 ) -> anyhow::Result<CaseFile> {
     let settings = opts.profile.cases.clone();
+    let hold = HoldConfig::default();
+    let held_ends = if settings.held_ends {
+        // The grasps as `run` makes them (the cache's key names their inputs).
+        let keys: Vec<String> = seen
+            .iter()
+            .chain(unseen)
+            .map(|o| cache_key(o, &Gripper::panda(), &GraspConfig::default(), 0))
+            .collect();
+        format!(
+            "hold robot={} {} grasps={} ik={:?} collision={:?}",
+            robot.name(),
+            robot.digest(),
+            keys.join(","),
+            hold.ik,
+            hold.collision
+        )
+    } else {
+        "not checked".to_string()
+    };
     let objects: Vec<CaseObject> = seen
         .iter()
         .map(|o| (o, true))
@@ -345,6 +374,7 @@ fn case_file(
         scene: scene.name.clone(),
         scene_digest: scene.digest(),
         reachability: reach.identity(),
+        held_ends: held_ends.clone(),
         objects: objects.clone(),
         settings: settings.clone(),
         queries,
@@ -363,16 +393,33 @@ fn case_file(
         (settings.per_scene as Real * settings.unseen_share).round() as usize
     };
     let n_seen = settings.per_scene - n_unseen;
-    let mut queries =
-        random_queries(scene, seen, reach, n_seen, settings.seed, settings.min_separation);
+    let seed = settings.seed;
+    let mut queries = random_queries_where(
+        scene,
+        seen,
+        reach,
+        n_seen,
+        seed,
+        settings.min_separation,
+        &mut held_filter(scene, robot, seen, grasps, &hold, settings.held_ends, seed),
+    );
     queries.extend(
-        random_queries(
+        random_queries_where(
             scene,
             unseen,
             reach,
             n_unseen,
-            settings.seed ^ 0x5eed,
+            seed ^ 0x5eed,
             settings.min_separation,
+            &mut held_filter(
+                scene,
+                robot,
+                unseen,
+                &grasps[seen.len()..],
+                &hold,
+                settings.held_ends,
+                seed ^ 0x5eed,
+            ),
         )
         .into_iter()
         .map(|q| Query { object: q.object + seen.len(), ..q }),
@@ -383,6 +430,24 @@ fn case_file(
         .with_context(|| format!("{}", path.display()))?;
     dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
     Ok(cases)
+}
+
+/// The case filter of [`crate::profile::CaseSettings::held_ends`] for `objects` (their grasps in `grasps`): true
+/// when the check is off or the arm holds the object at the pose. The IK's restarts are seeded,
+/// so the cases depend on the seed only.
+fn held_filter<'a>(
+    scene: &'a Scene,
+    robot: &'a Robot,
+    objects: &'a [Object],
+    grasps: &'a [Vec<Grasp>],
+    hold: &'a HoldConfig,
+    on: bool,
+    seed: u64,
+) -> impl FnMut(usize, &Pose) -> bool + 'a {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    move |k, pose| {
+        !on || hold_at(scene, &objects[k], robot, &grasps[k], pose, hold, &mut rng).is_some()
+    }
 }
 
 /// One method on every case of a scene (the stored records when their inputs are unchanged).

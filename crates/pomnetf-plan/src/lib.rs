@@ -5,6 +5,7 @@ pub mod error;
 pub mod field_planner;
 pub mod finish;
 pub mod flow;
+pub mod hold;
 pub mod omanip;
 pub mod plan;
 pub mod rmp;
@@ -15,6 +16,7 @@ pub use error::{End, Error, PoseErrorKind, Result};
 pub use field_planner::{FieldPlanner, FieldPlannerConfig};
 pub use finish::{PlanTail, deadline_after};
 pub use flow::{FlowConfig, FlowPath, FlowStop, object_path, object_path_within};
+pub use hold::{HoldConfig, hold_at};
 pub use omanip::{
     OManipConfig, OManipFailure, OManipOutcome, OManipSolution, omanip, straight_path,
 };

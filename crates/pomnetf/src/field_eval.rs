@@ -6,17 +6,21 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::Context;
-use pomnetf_bench::cases::random_queries;
+use pomnetf_bench::cases::random_queries_where;
 use pomnetf_field::checkpoint;
 use pomnetf_field::eval::FieldEvaluator;
-use pomnetf_geometry::{AlwaysReachable, ConstantSpeedField, Object, Reachability, Real, Scene};
+use pomnetf_geometry::{
+    AlwaysReachable, ConstantSpeedField, Object, Pose, Reachability, Real, Scene,
+};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
 use pomnetf_kinematics::reach::{ReachConfig, ReachMap};
 use pomnetf_plan::{
-    FieldPlanner, FieldPlannerConfig, FlowConfig, ObjectPathFailure, PlanOutcome, Planner, Problem,
-    ValidationConfig, check_object_path,
+    FieldPlanner, FieldPlannerConfig, FlowConfig, HoldConfig, ObjectPathFailure, PlanOutcome,
+    Planner, Problem, ValidationConfig, check_object_path, hold_at,
 };
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use serde_json::{Value, json};
 
 /// The settings of `pomnetf field eval`.
@@ -48,7 +52,8 @@ pub(crate) struct EvalArgs {
     stop: Option<Real>,
     /// Also run the full planner (flow, OManip with the Panda and regrasps, smoothing, the
     /// shared plan validator) on each query; the queries' poses are then also reachable (the
-    /// Panda's reachability map of the scene, cached in `--cache`). As a control, the same
+    /// Panda's reachability map of the scene, cached in `--cache`) and held (some grasp with a
+    /// collision-free IK solution at both ends). As a control, the same
     /// planner on the straight line (T = distance) runs on the queries whose straight object
     /// path is valid: it bounds what the arm side can do on easy queries.
     #[arg(long)]
@@ -112,11 +117,6 @@ pub(crate) fn run_eval(args: &EvalArgs) -> anyhow::Result<Value> {
         Some(map) => map,
         None => &AlwaysReachable,
     };
-    let queries =
-        random_queries(&scene, &objects, reach_ref, args.queries, args.seed, args.min_separation);
-    let (mut solved, mut straight_ok, mut met) = (0usize, 0usize, 0usize);
-    let (mut ratios, mut lengths, mut millis) = (Vec::new(), Vec::new(), Vec::new());
-    let mut kinds = std::collections::BTreeMap::<String, usize>::new();
     let grasps: Vec<_> = if args.arm {
         objects
             .iter()
@@ -125,6 +125,24 @@ pub(crate) fn run_eval(args: &EvalArgs) -> anyhow::Result<Value> {
     } else {
         Vec::new()
     };
+    // With the arm, as in the reproduction's cases: the Panda holds the object at both ends.
+    let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
+    let hold = HoldConfig::default();
+    let mut held = |k: usize, p: &Pose| {
+        !args.arm || hold_at(&scene, &objects[k], &robot, &grasps[k], p, &hold, &mut rng).is_some()
+    };
+    let queries = random_queries_where(
+        &scene,
+        &objects,
+        reach_ref,
+        args.queries,
+        args.seed,
+        args.min_separation,
+        &mut held,
+    );
+    let (mut solved, mut straight_ok, mut met) = (0usize, 0usize, 0usize);
+    let (mut ratios, mut lengths, mut millis) = (Vec::new(), Vec::new(), Vec::new());
+    let mut kinds = std::collections::BTreeMap::<String, usize>::new();
     let planner_cfg = FieldPlannerConfig { flow: flow_cfg, ..FieldPlannerConfig::default() };
     // The planner is named after the checkpoint's variant (pom-netf, ntfields, p-ntfields).
     let name = serde_json::to_value(meta.variant)?.as_str().unwrap_or("field").to_string();

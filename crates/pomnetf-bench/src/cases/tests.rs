@@ -22,3 +22,25 @@ fn queries_are_valid_separated_and_seeded() {
     assert_ne!(a, random_queries(&scene, &objects, &AlwaysReachable, 12, 4, 0.2));
     assert!(random_queries(&scene, &[], &AlwaysReachable, 12, 3, 0.2).is_empty());
 }
+
+#[test]
+fn a_filter_is_asked_about_both_ends_and_obeyed() {
+    let scene = Scene::builtin("tabletop").unwrap();
+    let objects = vec![Object::builtin("004_sugar_box").unwrap()];
+    // Only poses on the left half; the same seed as without the filter gives other queries.
+    let mut asked = 0;
+    let mut left = |k: usize, p: &Pose| {
+        assert_eq!(k, 0);
+        asked += 1;
+        p.y > 0.0
+    };
+    let a = random_queries_where(&scene, &objects, &AlwaysReachable, 8, 3, 0.1, &mut left);
+    assert_eq!(a.len(), 8);
+    assert!(a.iter().all(|q| q.start.y > 0.0 && q.goal.y > 0.0), "{a:?}");
+    assert!(asked >= 16);
+    assert_ne!(a, random_queries(&scene, &objects, &AlwaysReachable, 8, 3, 0.1));
+    let mut never = |_: usize, _: &Pose| false;
+    assert!(
+        random_queries_where(&scene, &objects, &AlwaysReachable, 2, 3, 0.1, &mut never).is_empty()
+    );
+}

@@ -55,16 +55,47 @@ fn cases_are_stored_reused_and_redrawn_when_their_inputs_change() {
     let seen = vec![Object::builtin("061_foam_brick").unwrap()];
     let unseen = vec![Object::builtin("004_sugar_box").unwrap()];
     let reach = pomnetf_geometry::AlwaysReachable;
-    let a = case_file(&opts, &scene, &seen, &unseen, &reach).unwrap();
+    let robot = Robot::panda();
+    let grasps: Vec<Vec<Grasp>> = seen
+        .iter()
+        .chain(&unseen)
+        .map(|o| {
+            pomnetf_kinematics::grasp::sample_grasps_seeded(
+                o,
+                &Gripper::panda(),
+                &GraspConfig::default(),
+                0,
+            )
+        })
+        .collect();
+    let case_file = |opts: &RunOptions| {
+        case_file(opts, &scene, &robot, &seen, &unseen, &grasps, &reach).unwrap()
+    };
+    let a = case_file(&opts);
     assert_eq!(a.queries.len(), 4);
+    // The arm holds the object at every end (checked with its own seed here).
+    assert!(a.held_ends.starts_with("hold robot=panda"), "{}", a.held_ends);
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    for q in &a.queries {
+        let (o, g) = (seen.iter().chain(&unseen).nth(q.object).unwrap(), &grasps[q.object]);
+        for p in [q.start, q.goal] {
+            let held = hold_at(&scene, o, &robot, g, &p, &HoldConfig::default(), &mut rng);
+            assert!(held.is_some(), "{p:?}");
+        }
+    }
     assert_eq!(a.queries.iter().filter(|q| !a.objects[q.object].seen).count(), 1);
     let path = dir.join("cases/tabletop.json");
     let written = std::fs::metadata(&path).unwrap().modified().unwrap();
-    assert_eq!(case_file(&opts, &scene, &seen, &unseen, &reach).unwrap(), a);
+    assert_eq!(case_file(&opts), a);
     assert_eq!(std::fs::metadata(&path).unwrap().modified().unwrap(), written, "reused");
     let mut other = opts.clone();
     other.profile.cases.seed += 1;
-    let b = case_file(&other, &scene, &seen, &unseen, &reach).unwrap();
+    let b = case_file(&other);
     assert_ne!(a.queries, b.queries, "another seed draws other cases");
+    let mut unchecked = opts.clone();
+    unchecked.profile.cases.held_ends = false;
+    let c = case_file(&unchecked);
+    assert_eq!(c.held_ends, "not checked");
+    assert_eq!(case_file(&opts), a, "redrawn the same with the check back on");
     std::fs::remove_dir_all(&dir).ok();
 }
