@@ -37,22 +37,21 @@ fn a_tree_carries_the_box_around_the_block_and_the_plan_validates() {
 }
 
 /// A narrow-passage case of the U-tunnel (case 13 of the quick profile's cases): the Rubik's
-/// cube from the low passage under the left tunnel roof, beside the divider, out and up to the
-/// left side's far upper corner, within the profile's 5 s time limit.
+/// cube from low in the right bay to high in the left one, both behind the divider's end, so
+/// around it through the passage in front, within the profile's 5 s time limit.
 #[test]
-fn the_cube_leaves_the_u_tunnels_low_passage_within_the_time_limit() {
+fn the_cube_goes_around_the_u_tunnels_divider_within_the_time_limit() {
     let scene = Scene::builtin("u_tunnel").unwrap();
     let object = Object::builtin("077_rubiks_cube").unwrap();
     let robot = Robot::panda();
     let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
-    let start = Pose::new(0.344389, 0.062433, 0.137825, -2.670208, 0.359765, -1.178216);
-    let goal = Pose::new(0.789987, 0.309871, 0.648925, -2.203012, -0.624902, -1.307349);
-    // The start is in the passage: under the roof (its underside at z = 0.25 m, from x = 0.25 m
-    // and y = 0.04 m on), the cube's top below it.
-    let roof = scene.obstacles().iter().find(|o| o.name == "tunnel_roof_left").unwrap();
-    let roof_box = roof.shape.compute_aabb(&roof.world_from_shape);
-    assert!(roof_box.mins.z > start.z + 0.03 && roof_box.mins.x < start.x);
-    assert!(roof_box.mins.y < start.y && start.y < roof_box.maxs.y);
+    let start = Pose::new(0.634583, -0.20201, 0.066367, -2.808462, 0.594914, 1.639722);
+    let goal = Pose::new(0.63, 0.253813, 0.761319, -0.482145, 0.174163, -1.12463);
+    // Both ends lie behind the divider's end (its front face at x = 0.45 m), one on each side.
+    let divider = scene.obstacles().iter().find(|o| o.name == "divider").unwrap();
+    let divider_box = divider.shape.compute_aabb(&divider.world_from_shape);
+    assert!(divider_box.mins.x < start.x - 0.1 && divider_box.mins.x < goal.x - 0.1);
+    assert!(start.y < divider_box.mins.y && goal.y > divider_box.maxs.y);
     let time_s = 5.0;
     let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal)
         .unwrap()
@@ -63,6 +62,8 @@ fn the_cube_leaves_the_u_tunnels_low_passage_within_the_time_limit() {
     // Solved means within the limit: past it the planner stops with a time-limit failure.
     let plan = outcome.plan().unwrap_or_else(|| panic!("{:?}", outcome.stats()));
     check_plan(&problem, plan, &PlanValidationConfig::default()).expect("the plan validates");
+    let nearest = plan.object_path.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
+    assert!(nearest < divider_box.mins.x, "around the divider's end: {nearest}");
     // The same seed, the same plan.
     let again = planner.plan(&problem).unwrap();
     assert_eq!(again.plan().map(|p| &p.segments), Some(&plan.segments));

@@ -4,19 +4,18 @@ use pomnetf_geometry::{Object, Scene};
 use super::*;
 
 #[test]
-fn the_u_tunnel_guide_goes_under_the_divider() {
+fn the_u_tunnel_guide_goes_around_the_divider() {
     let scene = Scene::builtin("u_tunnel").unwrap();
     let object = Object::builtin("004_sugar_box").unwrap();
-    let (start, goal) = (Point3::new(0.45, 0.36, 0.6), Point3::new(0.45, -0.36, 0.6));
+    // From deep in the left bay to deep in the right one: the divider between them reaches from
+    // the back wall to x = 0.45 m.
+    let (start, goal) = (Point3::new(0.7, 0.3, 0.4), Point3::new(0.7, -0.3, 0.4));
     let nav = NavigationFunction::new(&scene, &object, &start, &goal, &NavigationConfig::default());
     let path = nav.path(&start);
     assert!(path.len() > 2, "{path:?}");
     assert_eq!(path.last(), Some(&goal));
-    let lowest = path.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
-    assert!(
-        lowest < 0.25,
-        "the path crosses below the tunnel roof, not through the divider: {lowest}"
-    );
+    let nearest = path.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
+    assert!(nearest < 0.45, "the path goes around the divider's end, not through it: {nearest}");
     // Descent: the cost falls along the path.
     let values: Vec<f64> = path.iter().map(|p| nav.value(p)).collect();
     assert!(values.windows(2).all(|w| w[1] <= w[0] + 1e-12), "{values:?}");

@@ -38,15 +38,15 @@ fn check_path(scene: &str, start: Pose, goal: Pose) -> (RrtPath, Vec<Pose>) {
     (path, smoothed)
 }
 
-/// The narrow passage: from high in one chamber of the U to high in the other, under the
-/// divider through the tunnel (its roof at 0.25 m, the box 0.176 m tall upright).
+/// The narrow passage: from deep in one bay of the U to deep in the other, around the divider's
+/// end (at x = 0.45 m) through the 0.15 m passage in front of it.
 #[test]
-fn the_u_tunnel_object_path_goes_through_the_tunnel() {
-    let start = Pose::new(0.45, 0.36, 0.6, 0.0, 0.0, 0.0);
-    let goal = Pose::new(0.45, -0.36, 0.6, 0.0, 0.0, 0.0);
+fn the_u_tunnel_object_path_goes_through_the_passage() {
+    let start = Pose::new(0.7, 0.3, 0.4, 0.0, 0.0, 0.0);
+    let goal = Pose::new(0.7, -0.3, 0.4, 0.0, 0.0, 0.0);
     let (_, smoothed) = check_path("u_tunnel", start, goal);
-    let lowest = smoothed.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
-    assert!(lowest < 0.25, "the path dips under the roof: {lowest}");
+    let nearest = smoothed.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
+    assert!(nearest < 0.45, "the path goes around the divider's end: {nearest}");
 }
 
 #[test]
