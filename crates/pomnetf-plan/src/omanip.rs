@@ -31,7 +31,10 @@
 //! before any collision of that motion), the object is set down there, and the rest of the same
 //! path is solved recursively from that configuration, with a regrasp where another grasp
 //! takes over. It needs no replanned object path, so it also serves baselines whose path
-//! function is a straight line.
+//! function is a straight line. Then ([`OManipConfig::clearance_splits`]) the same path is
+//! split at the waypoints of its middle where the object is farthest from the obstacles,
+//! where the arm has the most room to let go and take it again, both parts solved
+//! recursively.
 //!
 //! # Choices where the paper is silent
 //!
@@ -97,7 +100,7 @@ use crate::validate::{
 #[serde(deny_unknown_fields, default)]
 pub struct OManipConfig {
     /// Recursion levels of decouple (0: no decouple, one grasp must carry the object all the
-    /// way). Default: 2 (at most 3 grasp changes).
+    /// way). Default: 3 (at most 7 grasp changes).
     pub max_depth: usize,
     /// Intermediate poses tried per decouple, in the order of [`decouple_candidates`]: 1 is
     /// Alg. 1's single in-place rotation at the start; more add the other in-place rotations at
@@ -113,6 +116,12 @@ pub struct OManipConfig {
     /// Waypoints a path split backs off from where the farthest grasp stopped, so that the
     /// regrasp pose is not at the edge of that grasp's reach. Default: 3.
     pub split_backoff: usize,
+    /// Further splits of the object path itself, after [`OManipConfig::split_on_path`]'s and
+    /// before the in-place rotations: at the waypoints of the path's middle three fifths where
+    /// the object is farthest from the obstacles (the arm has the most room to let go and take
+    /// it again), at least a fifth of the path apart, each half solved recursively. 0: none.
+    /// Default: 2.
+    pub clearance_splits: usize,
     /// Largest translation between IK waypoints along the object path, m. Default: 0.01.
     pub waypoint_translation: Real,
     /// Largest rotation between IK waypoints, rad. Default: 0.05 (about 3 degrees).
@@ -176,10 +185,11 @@ pub struct OManipFailure {
 impl Default for OManipConfig {
     fn default() -> OManipConfig {
         OManipConfig {
-            max_depth: 2,
+            max_depth: 3,
             decouple_candidates: 4,
             split_on_path: true,
             split_backoff: 3,
+            clearance_splits: 2,
             waypoint_translation: 0.01,
             waypoint_rotation: 0.05,
             max_joint_step: 0.3,
@@ -485,6 +495,20 @@ impl Ctx<'_, '_> {
                 return Ok(None);
             }
         }
+        if n_grasps > 0 {
+            for mid in self.clearance_waypoints(&dense) {
+                if Instant::now() > self.deadline {
+                    self.timed_out = true;
+                    return Ok(None);
+                }
+                if let Some(chain) = self.split_at_waypoint(&dense, mid, held, depth)? {
+                    return Ok(Some(chain));
+                }
+                if self.timed_out {
+                    return Ok(None);
+                }
+            }
+        }
         let (start, goal) = (path[0], *path.last().expect("a path has poses"));
         let scene = self.problem.scene();
         let candidates = decouple_candidates(&start, &goal);
@@ -596,6 +620,61 @@ impl Ctx<'_, '_> {
             }],
             regrasps: Vec::new(),
             lead_transit: partial.lead_transit,
+        };
+        let held_mid = chain_end(&first);
+        let Some(second) = self.solve(&dense[mid..], Some(&held_mid), depth + 1)? else {
+            return Ok(None);
+        };
+        Ok(Some(join(first, second, &dense[mid])))
+    }
+
+    /// The waypoints of [`OManipConfig::clearance_splits`]: interior waypoints of `dense` in
+    /// its middle three fifths, by decreasing clearance of the object, at least a fifth of the
+    /// path apart.
+    fn clearance_waypoints(&self, dense: &[Pose]) -> Vec<usize> {
+        let n = dense.len();
+        let want = self.cfg.clearance_splits;
+        if want == 0 || n < 10 {
+            return Vec::new();
+        }
+        let (lo, hi, gap) = (n / 5, n - n / 5, (n / 5).max(1));
+        let (scene, object) = (self.problem.scene(), self.problem.object());
+        let mut scored: Vec<(Real, usize)> = (lo..hi)
+            .map(|i| {
+                let d = pomnetf_geometry::distance::signed_distance(
+                    scene,
+                    object,
+                    &dense[i].to_isometry(),
+                );
+                (d, i)
+            })
+            .collect();
+        scored.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        let mut picked: Vec<usize> = Vec::with_capacity(want);
+        for (_, i) in scored {
+            if picked.len() == want {
+                break;
+            }
+            if picked.iter().all(|&j| i.abs_diff(j) >= gap) {
+                picked.push(i);
+            }
+        }
+        picked
+    }
+
+    /// Decouple at waypoint `mid` of `dense`: both parts of the same path solved recursively
+    /// (the second from the configuration the first ends in), joined at `dense[mid]`.
+    fn split_at_waypoint(
+        &mut self,
+        dense: &[Pose],
+        mid: usize,
+        held: Option<&Held>,
+        depth: usize,
+    ) -> Result<Option<Chain>> {
+        self.stats.decouples += 1;
+        self.stats.clearance_splits += 1;
+        let Some(first) = self.solve(&dense[..=mid], held, depth + 1)? else {
+            return Ok(None);
         };
         let held_mid = chain_end(&first);
         let Some(second) = self.solve(&dense[mid..], Some(&held_mid), depth + 1)? else {

@@ -237,6 +237,9 @@ pub struct OManipStats {
     /// Of those, the splits on the object path itself, where the grasp that carried the
     /// object farthest along it stopped (`OManipConfig::split_on_path`).
     pub path_splits: usize,
+    /// Of the decouples, the splits at the path's waypoints of most clearance
+    /// ([`crate::OManipConfig::clearance_splits`]).
+    pub clearance_splits: usize,
     /// Deepest recursion level reached (0: the whole path).
     pub max_depth: usize,
     /// Object paths asked of the path function (the halves of decouple).

@@ -262,9 +262,15 @@ fn a_split_on_the_path_regrasps_where_the_farthest_grasp_stopped() {
         let deadline = Instant::now() + std::time::Duration::from_secs(30);
         omanip(&problem, &path, &mut straight_path, cfg, deadline).unwrap()
     };
-    // Straight transits only (a searched one lets an in-place rotation do it too).
+    // Straight transits only (a searched one lets an in-place rotation do it too), no
+    // clearance splits, two decouple levels: the path split alone.
     let straight = crate::TransitConfig { search: false, ..Default::default() };
-    let on = OManipConfig { transit: straight, ..OManipConfig::default() };
+    let on = OManipConfig {
+        transit: straight,
+        clearance_splits: 0,
+        max_depth: 2,
+        ..OManipConfig::default()
+    };
     let off = OManipConfig { split_on_path: false, ..on.clone() };
     let outcome = run(&off);
     assert!(
@@ -284,10 +290,20 @@ fn a_split_on_the_path_regrasps_where_the_farthest_grasp_stopped() {
     let plan = Plan::new("test", &problem, solution.segments, solution.regrasps);
     let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
     assert!(checked.is_ok(), "{checked:?}");
-    // Without path splits the in-place rotations solve it too once their regrasp transits are
+    // Without path splits: splits at the waypoints of most clearance solve it as well, each
+    // regrasp on the path, away from its ends.
+    let clear = OManipConfig { clearance_splits: 2, ..off.clone() };
+    let outcome = run(&clear);
+    let OManipOutcome::Solved(solution) = outcome else { panic!("{outcome:?}") };
+    assert!(solution.stats.clearance_splits >= 1 && solution.stats.path_splits == 0);
+    assert!(!solution.regrasps.is_empty() && solution.regrasps.iter().all(|r| on_path(&r.pose)));
+    let plan = Plan::new("test", &problem, solution.segments, solution.regrasps);
+    let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
+    assert!(checked.is_ok(), "{checked:?}");
+    // Without either split the in-place rotations solve it too once their regrasp transits are
     // searched where the straight one collides; that plan passes the validator as well.
     let deadline = Instant::now() + std::time::Duration::from_secs(30);
-    let cfg = OManipConfig { split_on_path: false, ..OManipConfig::default() };
+    let cfg = OManipConfig { split_on_path: false, clearance_splits: 0, ..OManipConfig::default() };
     let outcome = omanip(&problem, &[start, goal], &mut straight_path, &cfg, deadline).unwrap();
     let OManipOutcome::Solved(solution) = outcome else { panic!("{outcome:?}") };
     let stats = solution.stats;

@@ -1,0 +1,101 @@
+//! Diagnostic: a field method of a reproduce run replanned on that run's cases of one scene,
+//! with planner settings from a file: how a planner change moves the success rate, without
+//! retraining and without touching the stored results.
+//!
+//! `cargo run --release -p pomnetf-bench --example replan_cases -- <run dir> <scene name or
+//! file> <method> [<FieldPlannerConfig TOML>]`; `REPLAN_CASES=3,8` plans only those cases.
+//! Prints one line per case (solved, time, OManip's counts) and the totals.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use pomnetf_bench::reproduce::CaseFile;
+use pomnetf_field::eval::FieldEvaluator;
+use pomnetf_geometry::{Object, Scene};
+use pomnetf_kinematics::Robot;
+use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
+use pomnetf_kinematics::reach::{ReachConfig, ReachMap};
+use pomnetf_plan::{FieldPlanner, FieldPlannerConfig, Limits, Planner, Problem};
+
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    anyhow::ensure!(args.len() >= 3, "usage: replan_cases <run dir> <scene> <method> [config]");
+    let dir = PathBuf::from(&args[0]);
+    let scene = Scene::resolve(&args[1])?;
+    let method = &args[2];
+    let cfg: FieldPlannerConfig = match args.get(3) {
+        Some(p) => toml::from_str(&std::fs::read_to_string(p).with_context(|| p.clone())?)
+            .with_context(|| format!("{p}: not a planner config"))?,
+        None => FieldPlannerConfig::default(),
+    };
+    let cases_path = dir.join("cases").join(format!("{}.json", scene.name));
+    let cases: CaseFile = serde_json::from_slice(
+        &std::fs::read(&cases_path).with_context(|| format!("{}", cases_path.display()))?,
+    )?;
+    let robot = Robot::panda();
+    let (reach, _) = ReachMap::load_or_build(
+        &robot,
+        &scene,
+        &ReachConfig::default(),
+        &dir.join("cache").join("reach"),
+        false,
+    )?;
+    let objects: Vec<Object> =
+        cases.objects.iter().map(|o| Object::builtin(&o.name)).collect::<Result<_, _>>()?;
+    let grasps: Vec<_> = objects
+        .iter()
+        .map(|o| sample_grasps_seeded(o, &Gripper::panda(), &GraspConfig::default(), 0))
+        .collect();
+    let field_dir: PathBuf = dir.join("fields").join(format!("{}-{method}", scene.name));
+    let evaluator = FieldEvaluator::load(Path::new(&field_dir))?;
+    let fields =
+        objects.iter().map(|o| evaluator.bind(o.cloud())).collect::<Result<Vec<_>, _>>()?;
+    let planners = fields
+        .iter()
+        .map(|f| FieldPlanner::new(method, f, cfg.clone()))
+        .collect::<Result<Vec<_>, _>>()?;
+    let only: Option<Vec<usize>> = std::env::var("REPLAN_CASES")
+        .ok()
+        .map(|v| v.split(',').map(|i| i.trim().parse()).collect::<Result<_, _>>())
+        .transpose()?;
+    let (mut n, mut solved, mut total_s) = (0, 0, 0.0);
+    for (i, q) in cases.queries.iter().enumerate() {
+        if only.as_ref().is_some_and(|o| !o.contains(&i)) {
+            continue;
+        }
+        let problem =
+            Problem::new(&scene, &objects[q.object], &robot, &grasps[q.object], q.start, q.goal)?
+                .with_reachability(&reach)
+                .with_limits(Limits { time_s: 5.0 })?;
+        let outcome = planners[q.object].plan(&problem)?;
+        let stats = outcome.stats();
+        let o = &stats.omanip;
+        let t = stats.timings.total_s - stats.timings.validation_s;
+        n += 1;
+        solved += usize::from(outcome.is_solved());
+        total_s += t;
+        let failure = match &outcome {
+            pomnetf_plan::PlanOutcome::Failed(f) => {
+                serde_json::to_value(&f.reason)?["kind"].as_str().unwrap_or("failed").to_string()
+            }
+            _ => "-".into(),
+        };
+        println!(
+            "case {i:2} {:20} solved {:5} {t:6.3} s {failure:14} grasps {:4} decouples {:3} \
+             splits {:2} depth {} transits {}/{}",
+            objects[q.object].name,
+            outcome.is_solved(),
+            o.grasps_tried,
+            o.decouples,
+            o.path_splits,
+            o.max_depth,
+            o.found_transits,
+            o.searched_transits,
+        );
+    }
+    println!("solved {solved}/{n}, planning time {total_s:.2} s in all");
+    Ok(())
+}
