@@ -53,10 +53,10 @@ fn main() -> anyhow::Result<()> {
     let evaluator = FieldEvaluator::load(Path::new(&field_dir))?;
     let fields =
         objects.iter().map(|o| evaluator.bind(o.cloud())).collect::<Result<Vec<_>, _>>()?;
-    let planners = fields
-        .iter()
-        .map(|f| FieldPlanner::new(method, f, cfg.clone()))
-        .collect::<Result<Vec<_>, _>>()?;
+    let mut planners = Vec::with_capacity(fields.len());
+    for f in &fields {
+        planners.push(FieldPlanner::new(method, f, cfg.clone())?);
+    }
     let only: Option<Vec<usize>> = std::env::var("REPLAN_CASES")
         .ok()
         .map(|v| v.split(',').map(|i| i.trim().parse()).collect::<Result<_, _>>())
