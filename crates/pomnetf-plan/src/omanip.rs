@@ -42,6 +42,11 @@
 //!   the recursion does not depend on the grasp, that repeats the same work. Here (as SPEC.md
 //!   §6 says) every grasp is tried on the whole path first, and decouple runs once after all
 //!   have failed.
+//! - The recursion deepens one level at a time (iterative deepening): the whole search runs
+//!   with no decouple, then with one level, and so on to [`OManipConfig::max_depth`], so the
+//!   plan found is one with the fewest decouple levels, and a cheap in-place rotation at the
+//!   first level is not passed over for a deep chain of splits down the first candidate. A
+//!   (sub-)path on which every grasp failed in one pass is not tried with grasps again.
 //! - The second half starts with the grasp the first half ends with (no regrasp when that
 //!   grasp can go on), then the others in score order.
 //! - When the in-place rotation would reach an end of the sub-problem already (a sub-problem
@@ -55,7 +60,8 @@
 //!   ([`crate::validate::check_transit`]). When that straight transit collides, one is
 //!   searched ([`crate::transit`]: RRT-Connect in joint space, [`OManipConfig::transit`]), but
 //!   only after the next grasp's own motion has passed, and at most
-//!   [`TransitConfig::max_searches`] times per call. Approach and retreat motions of the hand
+//!   [`TransitConfig::max_searches`] times per call (once they are spent, a colliding
+//!   straight transit fails the grasp before its motion is followed). Approach and retreat motions of the hand
 //!   are not planned.
 //! - For each grasp, the hand's own body (the links rigid with the tool frame,
 //!   [`ToolBody`]) must be clear of the obstacles at both ends of the path and both ends'
@@ -73,7 +79,7 @@
 //! - Smoothing ([`smooth`]) is a separate step after OManip, so that a planner can time it
 //!   apart; each smoothed segment is re-validated and falls back to its IK waypoints.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::time::Instant;
 
 use pomnetf_geometry::math::{Isometry3, Vector3};
@@ -213,6 +219,7 @@ impl OManipConfig {
             ("omanip.max_joint_step", self.max_joint_step),
             ("omanip.transit_step", self.transit_step),
             ("omanip.transit.extend_step", self.transit.extend_step),
+            ("omanip.transit.search_resolution", self.transit.search_resolution),
             ("omanip.path_check.resolution", self.path_check.resolution),
             ("omanip.path_check.max_joint_step", self.path_check.max_joint_step),
         ] {
@@ -352,8 +359,20 @@ pub fn omanip(
         partial: None,
         searched_transits: 0,
         rng: ChaCha8Rng::seed_from_u64(cfg.ik.seed),
+        depth_limit: 0,
+        no_grasp: HashMap::new(),
     };
-    let res = ctx.solve(path, None, 0)?;
+    // Iterative deepening: the plans with the fewest decouple levels are found first (a cheap
+    // in-place rotation before a deep chain of path splits), and the paths on which no grasp
+    // passed are not tried with grasps again at the next level.
+    let mut res = None;
+    for limit in 0..=cfg.max_depth {
+        ctx.depth_limit = limit;
+        res = ctx.solve(path, None, 0)?;
+        if res.is_some() || ctx.timed_out {
+            break;
+        }
+    }
     let stats = ctx.stats;
     Ok(match res {
         Some(chain) => OManipOutcome::Solved(OManipSolution {
@@ -421,6 +440,33 @@ struct Ctx<'c, 'a> {
     /// Transits searched in this call ([`TransitConfig::max_searches`]).
     searched_transits: usize,
     rng: ChaCha8Rng,
+    /// The decouple depth of this pass of the iterative deepening (at most `cfg.max_depth`).
+    depth_limit: usize,
+    /// The (sub-)paths, by [`PathKey`], on which every grasp failed in an earlier pass, with
+    /// the farthest partial motion found on them.
+    no_grasp: HashMap<PathKey, Option<Partial>>,
+}
+
+/// A dense (sub-)path and the arm's state at its start, as [`Ctx::no_grasp`] knows them: its
+/// first and last pose, its length, the held grasp and configuration (bit patterns).
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+struct PathKey {
+    first: [u64; 6],
+    last: [u64; 6],
+    len: usize,
+    held: Option<(usize, Vec<u64>)>,
+}
+
+impl PathKey {
+    fn new(dense: &[Pose], held: Option<&Held>) -> PathKey {
+        let bits = |p: &Pose| p.to_array().map(Real::to_bits);
+        PathKey {
+            first: bits(&dense[0]),
+            last: bits(dense.last().expect("a path has poses")),
+            len: dense.len(),
+            held: held.map(|h| (h.grasp, h.q.iter().map(|v| v.to_bits()).collect())),
+        }
+    }
 }
 
 impl Ctx<'_, '_> {
@@ -453,9 +499,14 @@ impl Ctx<'_, '_> {
             .filter(|_| n_grasps > 0)
             .into_iter()
             .chain((0..n_grasps).filter(|&g| Some(g) != held.map(|h| h.grasp)));
+        let key = PathKey::new(&dense, held);
+        let known = self.no_grasp.get(&key).cloned();
+        let tried_before = known.is_some();
+        // A path on which every grasp failed in an earlier pass goes straight to decouple.
+        let order = order.filter(|_| !tried_before);
         let mut deferred = Vec::new();
         // The grasp that carried the object farthest along the path, and how.
-        let mut farthest: Option<Partial> = None;
+        let mut farthest: Option<Partial> = known.flatten();
         let mut note = |partial: Option<Partial>| {
             if let Some(p) = partial
                 && p.joint_path.len() > farthest.as_ref().map_or(0, |f| f.joint_path.len())
@@ -484,7 +535,10 @@ impl Ctx<'_, '_> {
                 _ => note(self.partial.take()),
             }
         }
-        if depth >= self.cfg.max_depth {
+        if !tried_before {
+            self.no_grasp.insert(key, farthest.clone());
+        }
+        if depth >= self.depth_limit {
             return Ok(None);
         }
         if let Some(partial) = farthest.filter(|_| self.cfg.split_on_path) {
@@ -888,7 +942,13 @@ impl Ctx<'_, '_> {
         if let Some(h) = held.filter(|h| h.grasp != grasp) {
             match straight_transit(&self.transit_problem(&dense[0]), &h.q, q0) {
                 Some(t) => lead_transit = Some(t),
-                None if self.cfg.transit.search => transit_pending = true,
+                // With the budget of searches spent, the straight transit's collision is final
+                // (no motion is followed that no search could join).
+                None if self.cfg.transit.search
+                    && self.searched_transits < self.cfg.transit.max_searches =>
+                {
+                    transit_pending = true
+                }
                 None => return Ok(Err(Attempt::Transit)),
             }
         }
@@ -933,7 +993,7 @@ impl Ctx<'_, '_> {
 }
 
 /// A grasp's motion along a leading part of a dense path (see [`Ctx::split_on_path`]).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 struct Partial {
     grasp: usize,
     /// The configurations of the path's first waypoints, continuous; collision-checked only

@@ -6,8 +6,10 @@
 //! collides, a bidirectional RRT (RRT-Connect) in joint space between the two configurations,
 //! every edge checked like the straight path ([`check_transit`]: limits, continuity, the arm
 //! against the scene and itself, the links other than the hand against the resting object),
-//! then random shortcuts. The result is a polyline with at most `step` of any joint between
-//! waypoints, so the validator checks it as it checks a straight transit.
+//! then random shortcuts. The search checks its edges at a coarser joint resolution
+//! ([`TransitConfig::search_resolution`]) and the transit it finds once more at the path
+//! check's own. The result is a polyline with at most `step` of any joint between waypoints,
+//! so the validator checks it as it checks a straight transit.
 
 use pomnetf_geometry::{Object, Pose, Real, Scene};
 use pomnetf_kinematics::{PathCheckConfig, Robot};
@@ -33,6 +35,11 @@ pub struct TransitConfig {
     /// Searched transits per OManip call at most (each costs up to `max_iterations` edge
     /// checks), so that a hopeless regrasp cannot eat the time limit. Default: 24.
     pub max_searches: usize,
+    /// Joint resolution of the collision checks of the search's edges, rad or m (at least the
+    /// path check's own): the search checks coarsely, and the transit it finds is checked
+    /// again at the path check's resolution before it is returned. Default: 0.02 (4 times the
+    /// validator's 0.005).
+    pub search_resolution: Real,
 }
 
 impl Default for TransitConfig {
@@ -43,6 +50,7 @@ impl Default for TransitConfig {
             extend_step: 0.5,
             shortcut_attempts: 30,
             max_searches: 24,
+            search_resolution: 0.02,
         }
     }
 }
@@ -105,6 +113,35 @@ pub fn search_transit(
     cfg: &TransitConfig,
     rng: &mut impl Rng,
 ) -> Option<Vec<Vec<Real>>> {
+    let nodes = search_nodes(problem, a, b, cfg, rng)?;
+    // The search checked its edges coarsely: the transit is checked as the validator will.
+    let path = densified(problem, &nodes);
+    check_transit(
+        problem.robot,
+        problem.scene,
+        problem.object,
+        problem.rest,
+        &path,
+        problem.path_check,
+    )
+    .is_ok()
+    .then_some(path)
+}
+
+/// The nodes of a transit from `a` to `b` found by RRT-Connect and shortcut, its edges checked
+/// at `cfg.search_resolution`.
+fn search_nodes(
+    problem: &TransitProblem<'_>,
+    a: &[Real],
+    b: &[Real],
+    cfg: &TransitConfig,
+    rng: &mut impl Rng,
+) -> Option<Vec<Vec<Real>>> {
+    let coarse_check = PathCheckConfig {
+        resolution: cfg.search_resolution.max(problem.path_check.resolution),
+        ..*problem.path_check
+    };
+    let problem = &TransitProblem { path_check: &coarse_check, ..*problem };
     let mut trees = [Tree::new(a), Tree::new(b)];
     // trees[0] grows from `a` when `flipped` is false.
     let mut flipped = false;
@@ -127,7 +164,7 @@ pub fn search_transit(
                 // The meeting configuration is in both halves.
                 nodes.extend(back.into_iter().skip(1));
                 shortcut(problem, &mut nodes, cfg.shortcut_attempts, rng);
-                return Some(densified(problem, &nodes));
+                return Some(nodes);
             }
         }
         flipped = !flipped;

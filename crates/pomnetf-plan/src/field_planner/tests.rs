@@ -262,3 +262,35 @@ fn a_smoothed_segment_the_validation_rejects_goes_back_to_its_ik_waypoints() {
     let alone = crate::omanip::smooth(&problem, &mut segments, &cfg.rmp, &cfg.validation);
     assert_eq!((alone.smoothed, alone.fallbacks), (0, p.segments.len()), "{alone:?}");
 }
+
+#[test]
+fn deeper_decouple_levels_are_tried_only_after_the_shallower_ones() {
+    // The sugar box over the block, turning (a query of bench-check's omanip_plan workload):
+    // no grasp carries it along the flow's path, one level of decouple does, and a
+    // depth-first search down the first split goes deeper.
+    let f = fixture();
+    let start = Pose::new(0.336269, 0.235942, 0.368488, 1.291005, -0.716625, 0.352252);
+    let goal = Pose::new(0.646374, -0.180015, 0.446581, -2.072267, -0.317686, 2.558455);
+    let problem = Problem::new(&f.scene, &f.object, &f.robot, &f.grasps, start, goal).unwrap();
+    let field = ConstantSpeedField { metric: PoseMetric { rot_weight: 0.1 }, speed: 1.0 };
+    let run = |max_depth: usize| {
+        let omanip = OManipConfig { max_depth, ..OManipConfig::default() };
+        let cfg = FieldPlannerConfig { omanip, ..FieldPlannerConfig::default() };
+        let planner = FieldPlanner::new("constant", field, cfg).unwrap();
+        let outcome = planner.plan(&problem).unwrap();
+        let PlanOutcome::Solved(plan) = outcome else { panic!("{outcome:?}") };
+        plan
+    };
+    let shallow = run(1);
+    assert!(!shallow.regrasps.is_empty(), "a decouple is needed: {:?}", shallow.stats.omanip);
+    let deep = run(3);
+    // The deeper limit finds the shallow plan: the same motion, no level beyond the first.
+    let counts = |p: &crate::Plan| (p.segments.len(), p.regrasps.len());
+    assert!(
+        deep.segments == shallow.segments && deep.regrasps == shallow.regrasps,
+        "another motion: (segments, regrasps) {:?} against {:?}",
+        counts(&deep),
+        counts(&shallow)
+    );
+    assert!(deep.stats.omanip.max_depth <= 1, "{:?}", deep.stats.omanip);
+}

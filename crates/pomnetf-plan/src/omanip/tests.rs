@@ -129,6 +129,9 @@ fn settings_out_of_range_are_refused() {
     let transit = crate::TransitConfig { extend_step: -0.1, ..Default::default() };
     let cfg = OManipConfig { transit, ..OManipConfig::default() };
     assert!(cfg.check().unwrap_err().to_string().contains("omanip.transit.extend_step"));
+    let transit = crate::TransitConfig { search_resolution: 0.0, ..Default::default() };
+    let cfg = OManipConfig { transit, ..OManipConfig::default() };
+    assert!(cfg.check().unwrap_err().to_string().contains("omanip.transit.search_resolution"));
     OManipConfig::default().check().unwrap();
 }
 
@@ -312,4 +315,43 @@ fn a_split_on_the_path_regrasps_where_the_farthest_grasp_stopped() {
     let plan = Plan::new("test", &problem, solution.segments, solution.regrasps);
     let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
     assert!(checked.is_ok(), "{checked:?}");
+}
+
+#[test]
+fn with_no_transit_searches_left_a_colliding_straight_transit_is_final() {
+    use pomnetf_geometry::{Object, Scene};
+    use pomnetf_kinematics::Robot;
+    use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
+
+    // The cabinet case of the path-split test, decoupled by in-place rotations only, whose
+    // straight transits collide: a search budget of 0 does the work of no search at all (no
+    // grasp motion is followed that only a search could join to the held configuration).
+    let scene = Scene::builtin("cabinet").unwrap();
+    let object = Object::builtin("003_cracker_box").unwrap();
+    let robot = Robot::panda();
+    let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
+    let start = Pose::new(0.549, -0.3335, 0.5599, 0.6851, 1.0078, 1.3586);
+    let goal = Pose::new(0.3537, -0.2266, 0.3239, -2.2798, 0.8297, -2.6294);
+    let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal).unwrap();
+    let run = |transit: crate::TransitConfig| {
+        let cfg = OManipConfig {
+            transit,
+            split_on_path: false,
+            clearance_splits: 0,
+            ..OManipConfig::default()
+        };
+        let deadline = Instant::now() + std::time::Duration::from_secs(30);
+        omanip(&problem, &[start, goal], &mut straight_path, &cfg, deadline).unwrap()
+    };
+    let stats = |o: &OManipOutcome| match o {
+        OManipOutcome::Solved(s) => s.stats,
+        OManipOutcome::Failed(f) => f.stats,
+    };
+    let off = run(crate::TransitConfig { search: false, ..Default::default() });
+    let spent = run(crate::TransitConfig { max_searches: 0, ..Default::default() });
+    let (a, b) = (stats(&off), stats(&spent));
+    assert_eq!((b.searched_transits, b.found_transits), (0, 0));
+    assert!(a.transit_failures > 0, "straight transits collide here: {a:?}");
+    assert_eq!(a, b);
+    assert_eq!(off, spent);
 }
