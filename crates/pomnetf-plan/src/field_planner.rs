@@ -36,7 +36,7 @@ pub struct FieldPlanner<F> {
 pub struct FieldPlannerConfig {
     /// The flow of Eq. 13. Default: `FlowConfig::default()`.
     pub flow: FlowConfig,
-    /// OManip. Default: `OManipConfig::default()` (decouple depth 3).
+    /// OManip. Default: `OManipConfig::default()` (decouple depth 4).
     pub omanip: OManipConfig,
     /// The validation a plan must pass. Default: `PlanValidationConfig::default()`.
     pub validation: PlanValidationConfig,

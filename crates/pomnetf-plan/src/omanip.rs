@@ -106,7 +106,8 @@ use crate::validate::{
 #[serde(deny_unknown_fields, default)]
 pub struct OManipConfig {
     /// Recursion levels of decouple (0: no decouple, one grasp must carry the object all the
-    /// way). Default: 3 (at most 7 grasp changes).
+    /// way). Default: 4 (at most 15 grasp changes; the iterative deepening finds the plans with
+    /// the fewest levels first).
     pub max_depth: usize,
     /// Intermediate poses tried per decouple, in the order of [`decouple_candidates`]: 1 is
     /// Alg. 1's single in-place rotation at the start; more add the other in-place rotations at
@@ -191,7 +192,7 @@ pub struct OManipFailure {
 impl Default for OManipConfig {
     fn default() -> OManipConfig {
         OManipConfig {
-            max_depth: 3,
+            max_depth: 4,
             decouple_candidates: 4,
             split_on_path: true,
             split_backoff: 3,

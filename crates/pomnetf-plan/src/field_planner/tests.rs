@@ -215,7 +215,7 @@ max_steps = 500
 stall_window = 50
 stall_fraction = 0.02
 [omanip]
-max_depth = 3
+max_depth = 4
 clearance_splits = 2
 waypoint_translation = 0.01
 waypoint_rotation = 0.05
