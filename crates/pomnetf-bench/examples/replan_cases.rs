@@ -3,7 +3,8 @@
 //! retraining and without touching the stored results.
 //!
 //! `cargo run --release -p pomnetf-bench --example replan_cases -- <run dir> <scene name or
-//! file> <method> [<FieldPlannerConfig TOML>]`; `REPLAN_CASES=3,8` plans only those cases.
+//! file> <method> [<FieldPlannerConfig TOML>]`; `REPLAN_CASES=3,8` plans only those cases,
+//! `REPLAN_TIME_LIMIT=20` gives each plan 20 s instead of the profiles' 5 s.
 //! Prints one line per case (solved, time, OManip's counts) and the totals.
 
 use std::path::{Path, PathBuf};
@@ -61,6 +62,10 @@ fn main() -> anyhow::Result<()> {
         .ok()
         .map(|v| v.split(',').map(|i| i.trim().parse()).collect::<Result<_, _>>())
         .transpose()?;
+    let time_s: f64 = match std::env::var("REPLAN_TIME_LIMIT") {
+        Ok(v) => v.trim().parse().with_context(|| format!("REPLAN_TIME_LIMIT={v}: not seconds"))?,
+        Err(_) => 5.0,
+    };
     let (mut n, mut solved, mut total_s) = (0, 0, 0.0);
     for (i, q) in cases.queries.iter().enumerate() {
         if only.as_ref().is_some_and(|o| !o.contains(&i)) {
@@ -69,7 +74,7 @@ fn main() -> anyhow::Result<()> {
         let problem =
             Problem::new(&scene, &objects[q.object], &robot, &grasps[q.object], q.start, q.goal)?
                 .with_reachability(&reach)
-                .with_limits(Limits { time_s: 5.0 })?;
+                .with_limits(Limits { time_s })?;
         let outcome = planners[q.object].plan(&problem)?;
         let stats = outcome.stats();
         let o = &stats.omanip;

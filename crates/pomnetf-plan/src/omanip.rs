@@ -505,6 +505,10 @@ impl Ctx<'_, '_> {
         let tried_before = known.is_some();
         // A path on which every grasp failed in an earlier pass goes straight to decouple.
         let order = order.filter(|_| !tried_before);
+        // The object's poses in the robot's base frame, once for every grasp tried on the path.
+        let base_from_world = self.problem.scene().world_from_base.inverse();
+        let base_from_obj: Vec<Isometry3<Real>> =
+            dense.iter().map(|p| base_from_world * p.to_isometry()).collect();
         let mut deferred = Vec::new();
         // The grasp that carried the object farthest along the path, and how.
         let mut farthest: Option<Partial> = known.flatten();
@@ -520,7 +524,7 @@ impl Ctx<'_, '_> {
                 self.timed_out = true;
                 return Ok(None);
             }
-            match self.try_grasp(&dense, grasp, held, Screen::Quick)? {
+            match self.try_grasp(&dense, &base_from_obj, grasp, held, Screen::Quick)? {
                 Tried::Solved(chain) => return Ok(Some(chain)),
                 Tried::Deferred => deferred.push(grasp),
                 Tried::Failed => note(self.partial.take()),
@@ -531,7 +535,7 @@ impl Ctx<'_, '_> {
                 self.timed_out = true;
                 return Ok(None);
             }
-            match self.try_grasp(&dense, grasp, held, Screen::Full)? {
+            match self.try_grasp(&dense, &base_from_obj, grasp, held, Screen::Full)? {
                 Tried::Solved(chain) => return Ok(Some(chain)),
                 _ => note(self.partial.take()),
             }
@@ -754,9 +758,12 @@ impl Ctx<'_, '_> {
     }
 
     /// One grasp along the dense path, from the arm's state `held`.
+    /// One grasp along the dense path, whose object poses in the base frame are
+    /// `base_from_obj`.
     fn try_grasp(
         &mut self,
         dense: &[Pose],
+        base_from_obj: &[Isometry3<Real>],
         grasp: usize,
         held: Option<&Held>,
         screen: Screen,
@@ -765,16 +772,17 @@ impl Ctx<'_, '_> {
         let robot = problem.robot();
         self.stats.grasps_tried += 1;
         let obj_from_grasp = problem.grasps()[grasp].obj_from_grasp;
-        let base_from_world = problem.scene().world_from_base.inverse();
-        let targets: Vec<Isometry3<Real>> =
-            dense.iter().map(|p| base_from_world * p.to_isometry() * obj_from_grasp).collect();
         let attached =
             Attached { object: problem.object(), tool_from_obj: obj_from_grasp.inverse() };
         let continuing = held.is_some_and(|h| h.grasp == grasp);
         self.partial = None;
-        let last = targets.len() - 1;
+        let last = base_from_obj.len() - 1;
+        // The hand's targets at the ends; the rest only for a grasp whose ends pass the screens
+        // (most grasps fail there).
+        let (first_target, last_target) =
+            (base_from_obj[0] * obj_from_grasp, base_from_obj[last] * obj_from_grasp);
         // No IK where the hand itself is in an obstacle or out of reach at an end.
-        if !continuing && self.end_blocked(&targets[0]) || self.end_blocked(&targets[last]) {
+        if !continuing && self.end_blocked(&first_target) || self.end_blocked(&last_target) {
             self.stats.unreachable += 1;
             self.stats.blocked_ends += 1;
             return Ok(Tried::Failed);
@@ -790,7 +798,7 @@ impl Ctx<'_, '_> {
         // configuration seeds the second try at the first waypoint (the same IK branch).
         let seed_last: &[Real] = if continuing { &held.expect("continuing").q } else { &home };
         let quick = screen == Screen::Quick && !continuing;
-        let Some(q_last) = self.free_ik(&targets[last], seed_last, &attached, quick) else {
+        let Some(q_last) = self.free_ik(&last_target, seed_last, &attached, quick) else {
             if quick && self.cfg.screen_restarts < self.cfg.ik.restarts {
                 return Ok(Tried::Deferred);
             }
@@ -800,6 +808,8 @@ impl Ctx<'_, '_> {
             self.stats.unreachable += 1;
             return Ok(Tried::Failed);
         };
+        let targets: Vec<Isometry3<Real>> =
+            base_from_obj.iter().map(|b| b * obj_from_grasp).collect();
         // The first waypoint from the held configuration (or home), then from the last
         // waypoint's solution, then from random configurations. A held grasp goes on from
         // exactly its configuration, once.

@@ -17,7 +17,7 @@ use rand::Rng;
 use serde::Deserialize;
 
 use crate::omanip::transit_path;
-use crate::validate::check_transit;
+use crate::validate::{check_transit, transit_probe_collides};
 
 /// Settings of [`plan_transit`]'s search when the straight transit collides.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -78,11 +78,22 @@ impl TransitProblem<'_> {
     }
 
     fn edge_free(&self, a: &[Real], b: &[Real]) -> bool {
-        let path = self.edge(a, b);
-        check_transit(self.robot, self.scene, self.object, self.rest, &path, self.path_check)
-            .is_ok()
+        self.free(&self.edge(a, b))
+    }
+
+    /// Whether `path` passes [`check_transit`]; a strided probe of its configurations first,
+    /// which rejects most colliding transits after a fraction of the checks and never one that
+    /// passes.
+    fn free(&self, path: &[Vec<Real>]) -> bool {
+        let (robot, scene, object, rest, cfg) =
+            (self.robot, self.scene, self.object, self.rest, self.path_check);
+        !transit_probe_collides(robot, scene, object, rest, path, cfg, PROBE_STRIDE)
+            && check_transit(robot, scene, object, rest, path, cfg).is_ok()
     }
 }
+
+/// Every how many of a transit's checked configurations [`transit_probe_collides`] looks at.
+const PROBE_STRIDE: usize = 8;
 
 /// The straight transit from `a` to `b`, when it is collision-free.
 pub fn straight_transit(
@@ -91,16 +102,7 @@ pub fn straight_transit(
     b: &[Real],
 ) -> Option<Vec<Vec<Real>>> {
     let path = problem.edge(a, b);
-    check_transit(
-        problem.robot,
-        problem.scene,
-        problem.object,
-        problem.rest,
-        &path,
-        problem.path_check,
-    )
-    .is_ok()
-    .then_some(path)
+    problem.free(&path).then_some(path)
 }
 
 /// A collision-free transit from `a` to `b` by RRT-Connect and shortcuts (the straight one is

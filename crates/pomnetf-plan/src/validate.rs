@@ -589,6 +589,68 @@ pub fn check_transit(
     Ok(())
 }
 
+/// A quick rejection before [`check_transit`]: every `stride`-th of the configurations
+/// [`check_transit`] checks (the same interpolation, bit for bit), each checked for both of its
+/// passes at once (the arm against the scene and itself, then the links other than the hand
+/// against the object resting at `rest`). True when one collides, and then [`check_transit`]
+/// fails on the same path; false says nothing. A transit that collides far from its start is
+/// found after a `stride`-th of the checks, where [`check_transit`] checks every configuration
+/// before it, and all of them once more for the resting object.
+pub fn transit_probe_collides(
+    robot: &Robot,
+    scene: &Scene,
+    object: &Object,
+    rest: &Pose,
+    path: &[Vec<Real>],
+    cfg: &PathCheckConfig,
+    stride: usize,
+) -> bool {
+    let stride = stride.max(1);
+    let base_from_obj = scene.world_from_base.inverse() * rest.to_isometry();
+    let mut ws = CollisionWorkspace::new(robot);
+    let mut frames = vec![Isometry3::identity(); robot.n_frames()];
+    let mut q = vec![0.0; robot.dof()];
+    let no_self = pomnetf_kinematics::CollisionConfig { self_collision: false, ..cfg.collision };
+    let mut collides = |q: &[Real]| {
+        if check_q(robot, scene, q, None, &cfg.collision, &mut ws).is_some() {
+            return true;
+        }
+        pomnetf_kinematics::fk_into(robot, q, &mut frames);
+        let tool_from_obj = frames[robot.tool()].inverse() * base_from_obj;
+        check_q(robot, scene, q, Some(&Attached { object, tool_from_obj }), &no_self, &mut ws)
+            .is_some()
+    };
+    let mut counter = 0usize;
+    for (index, waypoint) in path.iter().enumerate() {
+        if waypoint.len() != robot.dof() || waypoint.iter().any(|v| !v.is_finite()) {
+            return false;
+        }
+        if index == 0 {
+            if collides(waypoint) {
+                return true;
+            }
+            continue;
+        }
+        let prev = &path[index - 1];
+        let largest = waypoint.iter().zip(prev).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
+        let steps = ((largest / cfg.resolution).ceil() as usize).max(1);
+        for step in 1..=steps {
+            counter += 1;
+            if !counter.is_multiple_of(stride) {
+                continue;
+            }
+            let s = step as Real / steps as Real;
+            for (v, (a, b)) in q.iter_mut().zip(prev.iter().zip(waypoint)) {
+                *v = a + (b - a) * s;
+            }
+            if collides(&q) {
+                return true;
+            }
+        }
+    }
+    false
+}
+
 /// The serializable form of a joint path failure: its waypoint and what is wrong.
 pub fn arm_failure(robot: &Robot, scene: &Scene, f: &PathFailure) -> (usize, ArmFailure) {
     let joint =

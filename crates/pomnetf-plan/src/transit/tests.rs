@@ -76,3 +76,51 @@ fn a_transit_goes_around_what_the_straight_one_hits_and_is_checked_like_it() {
     let straight = straight_transit(&problem, &a, &c).expect("a free straight transit");
     assert_eq!(straight, crate::omanip::transit_path(&a, &c, problem.step));
 }
+
+#[test]
+fn the_transit_probe_rejects_only_transits_the_full_check_rejects() {
+    let scene = Scene::builtin("cabinet").unwrap();
+    let robot = Robot::panda();
+    let object = Object::builtin("003_cracker_box").unwrap();
+    let path_check = PathCheckConfig::default();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let (mut rejected, mut free) = (0, 0);
+    for i in 0..60 {
+        // Random transits between random configurations, the object resting somewhere in
+        // reach (in the arm's way for some of them).
+        let (a, b) = (robot.random_q(&mut rng), robot.random_q(&mut rng));
+        let rest = Pose::new(0.3 + 0.01 * i as Real, -0.3 + 0.01 * i as Real, 0.3, 0.0, 0.0, 0.0);
+        let path = crate::omanip::transit_path(&a, &b, 0.25);
+        let full = check_transit(&robot, &scene, &object, &rest, &path, &path_check).is_err();
+        let probe = |stride| {
+            crate::validate::transit_probe_collides(
+                &robot,
+                &scene,
+                &object,
+                &rest,
+                &path,
+                &path_check,
+                stride,
+            )
+        };
+        // Every configuration probed: exactly the full check's verdict (random configurations
+        // are within the limits and the path's steps within the continuity bound).
+        assert_eq!(probe(1), full, "transit {i}");
+        for stride in [2, 8, 64] {
+            assert!(!probe(stride) || full, "transit {i}: stride {stride} rejects a free transit");
+        }
+        if probe(8) {
+            rejected += 1;
+        }
+        if !full {
+            free += 1;
+        }
+    }
+    // Both kinds occur, and the strided probe rejects most colliding transits by itself.
+    assert!(free >= 3, "{free} of 60 random transits free");
+    assert!(
+        rejected >= (60 - free) * 3 / 4,
+        "probe rejected {rejected} of {} colliding",
+        60 - free
+    );
+}
