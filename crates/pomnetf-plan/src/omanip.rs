@@ -127,7 +127,7 @@ pub struct OManipConfig {
     /// before the in-place rotations: at the waypoints of the path's middle three fifths where
     /// the object is farthest from the obstacles (the arm has the most room to let go and take
     /// it again), at least a fifth of the path apart, each half solved recursively. 0: none.
-    /// Default: 2.
+    /// Default: 3.
     pub clearance_splits: usize,
     /// Largest translation between IK waypoints along the object path, m. Default: 0.01.
     pub waypoint_translation: Real,
@@ -196,7 +196,7 @@ impl Default for OManipConfig {
             decouple_candidates: 4,
             split_on_path: true,
             split_backoff: 3,
-            clearance_splits: 2,
+            clearance_splits: 3,
             waypoint_translation: 0.01,
             waypoint_rotation: 0.05,
             max_joint_step: 0.3,

@@ -33,7 +33,7 @@ pub struct TransitConfig {
     /// Random shortcut attempts on a found transit. Default: 30.
     pub shortcut_attempts: usize,
     /// Searched transits per OManip call at most (each costs up to `max_iterations` edge
-    /// checks), so that a hopeless regrasp cannot eat the time limit. Default: 24.
+    /// checks), so that a hopeless regrasp cannot eat the time limit. Default: 48.
     pub max_searches: usize,
     /// Joint resolution of the collision checks of the search's edges, rad or m (at least the
     /// path check's own): the search checks coarsely, and the transit it finds is checked
@@ -49,7 +49,7 @@ impl Default for TransitConfig {
             max_iterations: 200,
             extend_step: 0.5,
             shortcut_attempts: 30,
-            max_searches: 24,
+            max_searches: 48,
             search_resolution: 0.02,
         }
     }

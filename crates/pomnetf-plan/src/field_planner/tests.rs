@@ -216,7 +216,7 @@ stall_window = 50
 stall_fraction = 0.02
 [omanip]
 max_depth = 4
-clearance_splits = 2
+clearance_splits = 3
 waypoint_translation = 0.01
 waypoint_rotation = 0.05
 max_joint_step = 0.3
