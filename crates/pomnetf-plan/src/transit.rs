@@ -118,16 +118,7 @@ pub fn search_transit(
     let nodes = search_nodes(problem, a, b, cfg, rng)?;
     // The search checked its edges coarsely: the transit is checked as the validator will.
     let path = densified(problem, &nodes);
-    check_transit(
-        problem.robot,
-        problem.scene,
-        problem.object,
-        problem.rest,
-        &path,
-        problem.path_check,
-    )
-    .is_ok()
-    .then_some(path)
+    problem.free(&path).then_some(path)
 }
 
 /// The nodes of a transit from `a` to `b` found by RRT-Connect and shortcut, its edges checked

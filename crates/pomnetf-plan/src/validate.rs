@@ -27,6 +27,7 @@ use pomnetf_kinematics::collision::{CollisionWorkspace, check_q};
 use pomnetf_kinematics::path::{PathFailure, PathFailureKind};
 use pomnetf_kinematics::{Attached, Contact, PathCheck, PathCheckConfig, Robot, check_joint_path};
 use serde::{Deserialize, Serialize};
+use std::ops::ControlFlow;
 
 use crate::plan::{Plan, Problem, Segment, join_segments};
 
@@ -559,43 +560,28 @@ pub fn check_transit(
     if let PathCheck::Invalid(f) = check_joint_path(robot, scene, path, None, cfg) {
         return Err(arm_failure(robot, scene, &f));
     }
-    let base_from_obj = scene.world_from_base.inverse() * rest.to_isometry();
-    let mut ws = CollisionWorkspace::new(robot);
-    let mut frames = vec![Isometry3::identity(); robot.n_frames()];
-    let mut q = vec![0.0; robot.dof()];
-    // Only the resting object is new here: the attached-object trick places it at `rest` for
-    // each configuration (tool_from_obj = tool_from_base * base_from_obj).
-    let no_self = pomnetf_kinematics::CollisionConfig { self_collision: false, ..cfg.collision };
-    for (index, waypoint) in path.iter().enumerate() {
-        let prev = if index == 0 { waypoint } else { &path[index - 1] };
-        let largest = waypoint.iter().zip(prev).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
-        let steps =
-            if index == 0 { 1 } else { ((largest / cfg.resolution).ceil() as usize).max(1) };
-        for step in 1..=steps {
-            let s = step as Real / steps as Real;
-            for (v, (a, b)) in q.iter_mut().zip(prev.iter().zip(waypoint)) {
-                *v = a + (b - a) * s;
-            }
-            pomnetf_kinematics::fk_into(robot, &q, &mut frames);
-            let tool_from_obj = frames[robot.tool()].inverse() * base_from_obj;
-            let resting = Attached { object, tool_from_obj };
-            if let Some(contact) = check_q(robot, scene, &q, Some(&resting), &no_self, &mut ws) {
-                let s = if index == 0 { 0.0 } else { s };
-                let contact = contact_record(robot, scene, &contact);
-                return Err((index, ArmFailure::Collision { s, contact }));
-            }
+    let mut resting = RestingObject::new(robot, scene, object, rest, cfg);
+    let failed =
+        checked_configurations(path, cfg.resolution, |index, s, q| match resting.contact(q) {
+            Some(contact) => ControlFlow::Break((index, s, contact)),
+            None => ControlFlow::Continue(()),
+        });
+    match failed {
+        ControlFlow::Break((index, s, contact)) => {
+            let contact = contact_record(robot, scene, &contact);
+            Err((index, ArmFailure::Collision { s, contact }))
         }
+        ControlFlow::Continue(()) => Ok(()),
     }
-    Ok(())
 }
 
 /// A quick rejection before [`check_transit`]: every `stride`-th of the configurations
-/// [`check_transit`] checks (the same interpolation, bit for bit), each checked for both of its
-/// passes at once (the arm against the scene and itself, then the links other than the hand
-/// against the object resting at `rest`). True when one collides, and then [`check_transit`]
-/// fails on the same path; false says nothing. A transit that collides far from its start is
-/// found after a `stride`-th of the checks, where [`check_transit`] checks every configuration
-/// before it, and all of them once more for the resting object.
+/// [`check_transit`] checks (the same ones, by [`checked_configurations`]), each checked for
+/// both of its passes at once (the arm against the scene and itself, then the links other than
+/// the hand against the object resting at `rest`). True when one collides, and then
+/// [`check_transit`] fails on the same path; false says nothing. A transit that collides far
+/// from its start is found after a `stride`-th of the checks, where [`check_transit`] checks
+/// every configuration before it, and all of them once more for the resting object.
 pub fn transit_probe_collides(
     robot: &Robot,
     scene: &Scene,
@@ -605,50 +591,97 @@ pub fn transit_probe_collides(
     cfg: &PathCheckConfig,
     stride: usize,
 ) -> bool {
+    // Malformed waypoints are check_transit's to report.
+    if path.iter().any(|w| w.len() != robot.dof() || w.iter().any(|v| !v.is_finite())) {
+        return false;
+    }
     let stride = stride.max(1);
-    let base_from_obj = scene.world_from_base.inverse() * rest.to_isometry();
+    let mut resting = RestingObject::new(robot, scene, object, rest, cfg);
     let mut ws = CollisionWorkspace::new(robot);
-    let mut frames = vec![Isometry3::identity(); robot.n_frames()];
-    let mut q = vec![0.0; robot.dof()];
-    let no_self = pomnetf_kinematics::CollisionConfig { self_collision: false, ..cfg.collision };
-    let mut collides = |q: &[Real]| {
-        if check_q(robot, scene, q, None, &cfg.collision, &mut ws).is_some() {
-            return true;
-        }
-        pomnetf_kinematics::fk_into(robot, q, &mut frames);
-        let tool_from_obj = frames[robot.tool()].inverse() * base_from_obj;
-        check_q(robot, scene, q, Some(&Attached { object, tool_from_obj }), &no_self, &mut ws)
-            .is_some()
-    };
     let mut counter = 0usize;
-    for (index, waypoint) in path.iter().enumerate() {
-        if waypoint.len() != robot.dof() || waypoint.iter().any(|v| !v.is_finite()) {
-            return false;
-        }
-        if index == 0 {
-            if collides(waypoint) {
-                return true;
-            }
-            continue;
-        }
-        let prev = &path[index - 1];
-        let largest = waypoint.iter().zip(prev).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
-        let steps = ((largest / cfg.resolution).ceil() as usize).max(1);
-        for step in 1..=steps {
+    let hit = checked_configurations(path, cfg.resolution, |index, _, q| {
+        // The first waypoint always, then every stride-th interpolated configuration.
+        let probed = index == 0 || {
             counter += 1;
-            if !counter.is_multiple_of(stride) {
-                continue;
-            }
+            counter.is_multiple_of(stride)
+        };
+        let collides = probed
+            && (check_q(robot, scene, q, None, &cfg.collision, &mut ws).is_some()
+                || resting.contact(q).is_some());
+        if collides { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+    });
+    hit.is_break()
+}
+
+/// Calls `visit(waypoint index, s, q)` for every configuration the transit checks look at
+/// along `path`, in order, until it breaks: the first waypoint (s = 0), then each segment
+/// interpolated at `resolution` of its largest joint change (s in (0, 1], ending on the
+/// waypoint), as [`check_joint_path`] interpolates.
+fn checked_configurations<B>(
+    path: &[Vec<Real>],
+    resolution: Real,
+    mut visit: impl FnMut(usize, Real, &[Real]) -> ControlFlow<B>,
+) -> ControlFlow<B> {
+    let Some(first) = path.first() else { return ControlFlow::Continue(()) };
+    visit(0, 0.0, first)?;
+    let mut q = first.clone();
+    for (index, pair) in path.windows(2).enumerate() {
+        let (prev, waypoint) = (&pair[0], &pair[1]);
+        let largest = waypoint.iter().zip(prev).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
+        let steps = ((largest / resolution).ceil() as usize).max(1);
+        for step in 1..=steps {
             let s = step as Real / steps as Real;
             for (v, (a, b)) in q.iter_mut().zip(prev.iter().zip(waypoint)) {
                 *v = a + (b - a) * s;
             }
-            if collides(&q) {
-                return true;
-            }
+            visit(index + 1, s, &q)?;
         }
     }
-    false
+    ControlFlow::Continue(())
+}
+
+/// The check of the arm's links other than the hand against an object resting at a pose,
+/// configuration by configuration (the attached-object check with `tool_from_obj =
+/// tool_from_base * base_from_obj`, self-collision off: only the resting object is new).
+struct RestingObject<'a> {
+    robot: &'a Robot,
+    scene: &'a Scene,
+    object: &'a Object,
+    base_from_obj: Isometry3<Real>,
+    collision: pomnetf_kinematics::CollisionConfig,
+    frames: Vec<Isometry3<Real>>,
+    ws: CollisionWorkspace,
+}
+
+impl<'a> RestingObject<'a> {
+    fn new(
+        robot: &'a Robot,
+        scene: &'a Scene,
+        object: &'a Object,
+        rest: &Pose,
+        cfg: &PathCheckConfig,
+    ) -> RestingObject<'a> {
+        RestingObject {
+            robot,
+            scene,
+            object,
+            base_from_obj: scene.world_from_base.inverse() * rest.to_isometry(),
+            collision: pomnetf_kinematics::CollisionConfig {
+                self_collision: false,
+                ..cfg.collision
+            },
+            frames: vec![Isometry3::identity(); robot.n_frames()],
+            ws: CollisionWorkspace::new(robot),
+        }
+    }
+
+    /// The first contact at `q`, if any.
+    fn contact(&mut self, q: &[Real]) -> Option<Contact> {
+        pomnetf_kinematics::fk_into(self.robot, q, &mut self.frames);
+        let tool_from_obj = self.frames[self.robot.tool()].inverse() * self.base_from_obj;
+        let resting = Attached { object: self.object, tool_from_obj };
+        check_q(self.robot, self.scene, q, Some(&resting), &self.collision, &mut self.ws)
+    }
 }
 
 /// The serializable form of a joint path failure: its waypoint and what is wrong.
