@@ -68,6 +68,26 @@ pub enum Error {
         /// The value found.
         value: f64,
     },
+    /// An object has no stable rest (see [`crate::placement`]); no solid object gets here.
+    #[error("object `{object}` has no stable rest: {reason}")]
+    NoRest {
+        /// The object's name.
+        object: String,
+        /// Why.
+        reason: String,
+    },
+    /// A setting of a config given in code is out of range.
+    #[error("{config}.{field} = {value}: {reason}")]
+    InvalidConfig {
+        /// The config's type (`RestConfig`).
+        config: &'static str,
+        /// The field.
+        field: &'static str,
+        /// The value found.
+        value: String,
+        /// Why it is refused.
+        reason: &'static str,
+    },
     /// A dataset file is not one this version can read.
     #[error("{}: {reason}", path.display())]
     Dataset {

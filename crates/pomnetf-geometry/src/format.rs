@@ -88,6 +88,9 @@ pub(crate) struct ShapeFile {
     pub(crate) path: Option<String>,
     pub(crate) scale: Option<Real>,
     pub(crate) collision: Option<String>,
+    /// Obstacles only: its upward face is a support (a box's top, a cylinder's top disc's
+    /// inscribed square).
+    pub(crate) support: Option<bool>,
 }
 
 /// A checked shape entry.
@@ -508,7 +511,33 @@ pub(crate) fn parse_scene(text: &str, source: &Path, dir: &Path) -> Result<Scene
                 }
             }
         };
+        if o.support == Some(true) {
+            let support = obstacle_support(source, &at, &obstacle)?;
+            if supports.iter().any(|s| s.name == support.name) {
+                return Err(Error::invalid(
+                    source,
+                    format!("{at}.support"),
+                    "true",
+                    format!("a support named `{}` exists already", support.name),
+                ));
+            }
+            supports.push(support);
+        }
         obstacles.push(obstacle);
+    }
+    for (i, s) in supports.iter().enumerate().take(file.supports.len()) {
+        if crate::scene::obstacle_under(s, &obstacles).is_none() {
+            return Err(Error::invalid(
+                source,
+                format!("supports[{i}]"),
+                format!("\"{}\"", s.name),
+                format!(
+                    "the rectangle lies on no obstacle's top: its plane must lie within {} m of \
+                     the top face of an obstacle that covers it",
+                    crate::scene::SUPPORT_TOLERANCE
+                ),
+            ));
+        }
     }
     Ok(Scene::new(
         file.name,
@@ -520,6 +549,51 @@ pub(crate) fn parse_scene(text: &str, source: &Path, dir: &Path) -> Result<Scene
         speed,
         obstacles,
     ))
+}
+
+/// Largest angle between world +z and the face an obstacle's `support = true` makes a support
+/// of, radians.
+const SUPPORT_MAX_TILT: Real = 0.02;
+
+/// The support an obstacle marked `support = true` gives: a box's face most nearly facing world
+/// +z, or a cylinder's cap facing up (its inscribed square), named after the obstacle.
+fn obstacle_support(source: &Path, at: &str, obstacle: &Obstacle) -> Result<Support> {
+    let rotation = obstacle.world_from_obstacle.rotation;
+    let center = obstacle.world_from_obstacle.translation.vector;
+    let axes = [rotation * Vector3::x(), rotation * Vector3::y(), rotation * Vector3::z()];
+    let refuse =
+        |reason: String| Err(Error::invalid(source, format!("{at}.support"), "true", reason));
+    let (up_axis, half_height, size) = match obstacle.kind {
+        ObstacleKind::Primitive(Primitive::Box { size }) => {
+            let i =
+                (0..3).max_by(|&a, &b| axes[a].z.abs().total_cmp(&axes[b].z.abs())).unwrap_or(2);
+            (i, size[i] / 2.0, [size[(i + 1) % 3], size[(i + 2) % 3]])
+        }
+        ObstacleKind::Primitive(Primitive::Cylinder { radius, height }) => {
+            let side = radius * std::f64::consts::SQRT_2;
+            (2, height / 2.0, [side, side])
+        }
+        _ => return refuse("only box and cylinder obstacles can be supports".to_string()),
+    };
+    let sign = if axes[up_axis].z >= 0.0 { 1.0 } else { -1.0 };
+    let normal = axes[up_axis] * sign;
+    let tilt = normal.z.clamp(-1.0, 1.0).acos();
+    if tilt > SUPPORT_MAX_TILT {
+        return refuse(format!(
+            "its most upward face is tilted {tilt:.4} rad from +z, more than {SUPPORT_MAX_TILT}"
+        ));
+    }
+    let x_axis = axes[(up_axis + 1) % 3];
+    let y_axis = normal.cross(&x_axis);
+    let frame = nalgebra::Rotation3::from_basis_unchecked(&[x_axis, y_axis, normal]);
+    Ok(Support {
+        name: obstacle.name.clone(),
+        world_from_support: Isometry3::from_parts(
+            Translation3::from(center + normal * half_height),
+            UnitQuaternion::from_rotation_matrix(&frame),
+        ),
+        size,
+    })
 }
 
 pub(crate) fn compound_aabb(parts: &[(Isometry3<Real>, SharedShape)]) -> Aabb {

@@ -43,6 +43,30 @@ impl TriangleMesh {
     pub fn n_groups(&self) -> usize {
         self.group_starts.len().max(1)
     }
+
+    /// The volume centroid of the mesh read as one closed surface (the signed tetrahedra from
+    /// its first vertex), or `None` when it encloses no volume (below 1e-9 of its bounding box's
+    /// largest extent cubed).
+    pub fn volume_centroid(&self) -> Option<Point3<Real>> {
+        let origin = self.vertices.first()?.coords;
+        let mut volume = 0.0;
+        let mut moment = nalgebra::Vector3::zeros();
+        for tri in &self.indices {
+            let [a, b, c] = tri.map(|i| self.vertices[i as usize].coords - origin);
+            let v = a.dot(&b.cross(&c)) / 6.0;
+            volume += v;
+            moment += (a + b + c) * (v / 4.0);
+        }
+        let mut lo = nalgebra::Vector3::repeat(Real::INFINITY);
+        let mut hi = nalgebra::Vector3::repeat(Real::NEG_INFINITY);
+        for v in &self.vertices {
+            lo = lo.inf(&v.coords);
+            hi = hi.sup(&v.coords);
+        }
+        let scale = (hi - lo).max();
+        (volume.abs() > 1e-9 * scale * scale * scale)
+            .then(|| Point3::from(origin + moment / volume))
+    }
 }
 
 /// Reads a whole text file.

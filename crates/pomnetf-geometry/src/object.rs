@@ -260,6 +260,19 @@ impl Object {
         self.aabb.extents()
     }
 
+    /// The center of mass for uniform density, object frame, meters: the volume centroid of the
+    /// surface mesh when that is one closed mesh (a mesh file, or a single part), otherwise
+    /// (several overlapping parts) the volume centroid of the collision shapes, in which overlaps
+    /// count twice. Grasp scores and stable rests ([`crate::placement`]) both use it.
+    pub fn center_of_mass(&self) -> Point3<Real> {
+        let part_built =
+            self.parts.len() > 1 && self.surface.group_starts.len() == self.parts.len();
+        if !part_built && let Some(centroid) = self.surface.volume_centroid() {
+            return centroid;
+        }
+        self.collision.mass_properties(1.0).local_com
+    }
+
     /// The 64-point cloud by farthest point sampling of the surface, object frame (Sec. IV-F).
     pub fn cloud(&self) -> &[Point3<Real>] {
         &self.cloud
@@ -395,6 +408,14 @@ fn object_of_entry_at(
     let mut parts = Vec::new();
     for (j, part) in entry.parts.iter().enumerate() {
         let at = format!("objects[{index}].parts[{j}]");
+        if part.support.is_some() {
+            return Err(Error::invalid(
+                source,
+                format!("{at}.support"),
+                "(set)",
+                "only a scene's obstacles can be supports",
+            ));
+        }
         let spec = part.check(source, &at, dir)?;
         let frame = pose_of(&part.xyz, &part.rpy);
         for (iso, shape) in spec.convex_parts(source, &at)? {

@@ -50,7 +50,7 @@ impl Default for PairSamplerConfig {
 }
 
 /// A rotation uniformly distributed over SO(3) (Shoemake's method).
-pub fn uniform_rotation(rng: &mut impl Rng) -> UnitQuaternion<Real> {
+pub fn uniform_rotation<R: Rng + ?Sized>(rng: &mut R) -> UnitQuaternion<Real> {
     let (u1, u2, u3): (Real, Real, Real) = (rng.random(), rng.random(), rng.random());
     let tau = std::f64::consts::TAU;
     let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());

@@ -20,6 +20,10 @@ use crate::shape::Primitive;
 /// How far (m) beyond the workspace bounds [`Scene::in_workspace`] still accepts a position.
 pub const WORKSPACE_TOLERANCE: Real = 1e-9;
 
+/// How far (m) a support's plane may lie from the top face of the obstacle it rests on, and
+/// how far its rectangle's corners may reach past that face ([`obstacle_under`]).
+pub const SUPPORT_TOLERANCE: Real = 1e-3;
+
 /// Names of the built-in scenes, in the paper's order.
 pub const BUILTIN_SCENES: [&str; 3] = ["tabletop", "u_tunnel", "cabinet"];
 
@@ -43,6 +47,8 @@ pub struct Scene {
     pub speed: SpeedConstants,
     obstacles: Vec<Obstacle>,
     bvh: Bvh,
+    /// Each support at construction, with the obstacle it lies on ([`obstacle_under`]).
+    support_obstacles: Vec<(Support, Option<usize>)>,
 }
 
 /// One obstacle: a convex shape or a convex decomposition, fixed in the world.
@@ -177,6 +183,8 @@ impl Scene {
         let aabbs: Vec<Aabb> =
             obstacles.iter().map(|o| o.shape.compute_aabb(&o.world_from_shape)).collect();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &aabbs);
+        let support_obstacles =
+            supports.iter().map(|s| (s.clone(), obstacle_under(s, &obstacles))).collect();
         Scene {
             name,
             description,
@@ -187,6 +195,23 @@ impl Scene {
             speed,
             obstacles,
             bvh,
+            support_obstacles,
+        }
+    }
+
+    /// The obstacle support `i` lies on (index into [`Scene::obstacles`]), or `None` when it lies
+    /// on none or there is no support `i`: see [`obstacle_under`]. Computed at construction
+    /// (again here if `supports[i]` was moved since).
+    pub fn support_obstacle(&self, i: usize) -> Option<usize> {
+        let support = self.supports.get(i)?;
+        match self.support_obstacles.get(i) {
+            Some((at_new, res))
+                if at_new.world_from_support == support.world_from_support
+                    && at_new.size == support.size =>
+            {
+                *res
+            }
+            _ => obstacle_under(support, &self.obstacles),
         }
     }
 
@@ -247,4 +272,25 @@ impl Obstacle {
             shape,
         }
     }
+}
+
+/// The obstacle whose top face `support` lies on: the first obstacle whose farthest reach along
+/// the support's normal lies within [`SUPPORT_TOLERANCE`] of the support's plane and that holds,
+/// within [`SUPPORT_TOLERANCE`], the point [`SUPPORT_TOLERANCE`] below its top under each corner
+/// of the rectangle (so its top covers the rectangle). `None` when no obstacle does.
+pub fn obstacle_under(support: &Support, obstacles: &[Obstacle]) -> Option<usize> {
+    let normal = support.world_from_support.rotation * Vector3::z();
+    let plane = normal.dot(&support.world_from_support.translation.vector);
+    let [hx, hy] = [support.size[0] / 2.0, support.size[1] / 2.0];
+    obstacles.iter().position(|o| {
+        let top = crate::placement::shape_support(&o.world_from_shape, o.shape.as_ref(), &normal);
+        if (top - plane).abs() > SUPPORT_TOLERANCE {
+            return false;
+        }
+        [[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]].iter().all(|[x, y]| {
+            let corner = support.world_from_support * nalgebra::Point3::new(*x, *y, 0.0);
+            let below = corner + normal * (top - normal.dot(&corner.coords) - SUPPORT_TOLERANCE);
+            o.shape.distance_to_point(&o.world_from_shape, &below, true) <= SUPPORT_TOLERANCE
+        })
+    })
 }

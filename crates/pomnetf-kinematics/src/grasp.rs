@@ -136,17 +136,12 @@ pub fn obj_from_grasp(
     world_from_obj.inv_mul(world_from_hand)
 }
 
-/// The center of mass the score measures against, object frame, for uniform density: the
-/// volume centroid of the surface mesh when that is one closed mesh (a mesh file, or a single
-/// part), otherwise (several overlapping parts) the volume centroid of the collision shapes, in
-/// which overlaps count twice.
+/// The center of mass the score measures against, object frame, for uniform density:
+/// [`Object::center_of_mass`] (the volume centroid of the surface mesh when that is one closed
+/// mesh, otherwise of the collision shapes), the one the stable rests of
+/// `pomnetf_geometry::placement` use too.
 pub fn center_of_mass(object: &Object) -> Point3<Real> {
-    if !surface::is_part_built(object)
-        && let Some(centroid) = surface::mesh_volume_centroid(object.surface())
-    {
-        return centroid;
-    }
-    object.collision().mass_properties(1.0).local_com
+    object.center_of_mass()
 }
 
 /// A parallel-jaw hand: its opening and its collision boxes, stated in the tool (tcp) frame.

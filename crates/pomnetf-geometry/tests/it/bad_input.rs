@@ -121,3 +121,86 @@ fn nan_in_a_pose() {
     let err = pomnetf_geometry::error::check_poses_finite(&poses).unwrap_err().to_string();
     assert!(err.contains("pose 1") && err.contains("pitch") && err.contains("NaN"), "{err}");
 }
+
+#[test]
+fn a_support_on_no_obstacle_is_refused() {
+    // The block's top is the 0.1 x 0.2 rectangle at z = 0.65 around (0.5, 0.5).
+    let with_support = |xyz: &str, size: &str| {
+        format!("{GOOD}\n[[supports]]\nname = \"shelf\"\nxyz = {xyz}\nsize = {size}\n")
+    };
+    let parse = |text: &str| Scene::from_toml_str(text, Path::new("s.toml"), Path::new("."));
+    let scene = parse(&with_support("[0.5, 0.5, 0.65]", "[0.1, 0.2]")).unwrap();
+    assert_eq!(scene.support_obstacle(0), Some(0));
+    // Within the 1 mm tolerance of the top, and of its edges.
+    parse(&with_support("[0.5, 0.5, 0.6505]", "[0.1, 0.2]")).unwrap();
+    parse(&with_support("[0.5, 0.5, 0.65]", "[0.101, 0.2]")).unwrap();
+    for (xyz, size) in [
+        // In the air, above the top, larger than the top, off to the side, under the block.
+        ("[0.5, 0.5, 0.9]", "[0.1, 0.1]"),
+        ("[0.5, 0.5, 0.652]", "[0.1, 0.2]"),
+        ("[0.5, 0.5, 0.65]", "[0.2, 0.2]"),
+        ("[0.58, 0.5, 0.65]", "[0.1, 0.2]"),
+        ("[0.5, 0.5, 0.35]", "[0.1, 0.2]"),
+    ] {
+        check_scene_error(&with_support(xyz, size), &["supports[0]", "\"shelf\"", "no obstacle"]);
+    }
+}
+
+#[test]
+fn an_obstacle_support_must_be_a_box_or_a_cylinder_facing_up() {
+    check_scene_error(
+        &GOOD.replace(
+            "xyz = [0.5, 0.5, 0.5]",
+            "xyz = [0.5, 0.5, 0.5]\nsupport = true\nrpy = [0.3, 0.0, 0.0]",
+        ),
+        &["obstacles[0].support", "tilted"],
+    );
+    check_scene_error(
+        &GOOD.replace(
+            "kind = \"box\"\nsize = [0.1, 0.2, 0.3]",
+            "kind = \"sphere\"\nradius = 0.1\nsupport = true",
+        ),
+        &["obstacles[0].support", "box and cylinder"],
+    );
+    let text = format!(
+        "{GOOD}\n[[supports]]\nname = \"block\"\nxyz = [0.5, 0.5, 0.65]\nsize = [0.1, 0.2]\n"
+    )
+    .replace("xyz = [0.5, 0.5, 0.5]", "xyz = [0.5, 0.5, 0.5]\nsupport = true");
+    check_scene_error(&text, &["obstacles[0].support", "exists already"]);
+    // A box upside down still has a top.
+    let text = GOOD.replace(
+        "xyz = [0.5, 0.5, 0.5]",
+        "xyz = [0.5, 0.5, 0.5]\nsupport = true\nrpy = [3.141592653589793, 0.0, 0.0]",
+    );
+    let scene = Scene::from_toml_str(&text, Path::new("s.toml"), Path::new(".")).unwrap();
+    assert_eq!(scene.supports.len(), 1);
+    assert!((scene.supports[0].world_from_support.translation.vector.z - 0.65).abs() < 1e-12);
+}
+
+#[test]
+fn an_object_part_cannot_be_a_support() {
+    let text = "schema = 1\n[[objects]]\nname = \"cube\"\nsplit = \"seen\"\nparts = [{ kind = \"box\", size = [0.1, 0.1, 0.1], support = true }]\n";
+    let err = pomnetf_geometry::object::objects_from_manifest_str(text, Path::new("m.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("m.toml") && err.contains("objects[0].parts[0].support"), "{err}");
+}
+
+#[test]
+fn a_mesh_object_gets_rests() {
+    // A sliver tetrahedron: its center of mass lies over some of its faces only.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sliver.obj");
+    std::fs::write(
+        &path,
+        "v 0 0 0\nv 1 0 0\nv 0 0.1 0\nv 0.9 0.05 0.02\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n",
+    )
+    .unwrap();
+    let object = Object::from_mesh_file(&path, &CollisionModel::ConvexHull).unwrap();
+    let rests =
+        pomnetf_geometry::Rests::new(&object, &pomnetf_geometry::RestConfig::default()).unwrap();
+    assert!(!rests.faces().is_empty());
+    for face in rests.faces() {
+        assert!(face.flat && face.com_margin >= face.required_margin, "{face:?}");
+    }
+}

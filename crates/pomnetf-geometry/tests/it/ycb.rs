@@ -179,3 +179,25 @@ fn posed_mesh_distances_match_brute_force() {
     }
     assert!(checked >= 30, "only {checked} poses were separated from the box");
 }
+
+#[test]
+fn real_meshes_rest_on_the_table() {
+    let Some(dir) = crate::shared_ycb() else { return };
+    let scene = Scene::builtin("tabletop").unwrap();
+    let cfg = pomnetf_geometry::RestConfig::default();
+    for name in MESHES {
+        let pieces = dir.join("convex").join(format!("{name}.obj"));
+        for collision in [CollisionModel::ConvexHull, CollisionModel::ConvexPieces(pieces)] {
+            let object =
+                Object::from_mesh_file(&dir.join(format!("{name}.obj")), &collision).unwrap();
+            let rests = pomnetf_geometry::Rests::new(&object, &cfg).unwrap();
+            let mut rng = ChaCha8Rng::seed_from_u64(0);
+            let placements = rests.sample(&scene, &object, 10, &mut rng);
+            assert!(!placements.is_empty(), "{name}: {} faces", rests.faces().len());
+            for p in &placements {
+                assert_eq!(rests.rest_of(&scene, &object, &p.pose), Ok(*p), "{name}");
+                assert!(distance(&scene, &object, &p.pose) > 0.0, "{name}");
+            }
+        }
+    }
+}

@@ -150,21 +150,6 @@ pub(super) fn is_part_built(object: &Object) -> bool {
     object.parts().len() > 1 && object.surface().group_starts.len() == object.parts().len()
 }
 
-/// The volume centroid of a closed triangle mesh, or `None` when it encloses no volume.
-pub(super) fn mesh_volume_centroid(mesh: &TriangleMesh) -> Option<Point3<Real>> {
-    let origin = mesh.vertices.first()?.coords;
-    let mut volume = 0.0;
-    let mut moment = Vector3::zeros();
-    for tri in &mesh.indices {
-        let [a, b, c] = tri.map(|i| mesh.vertices[i as usize].coords - origin);
-        let v = a.dot(&b.cross(&c)) / 6.0;
-        volume += v;
-        moment += (a + b + c) * (v / 4.0);
-    }
-    let scale = mesh_scale(mesh);
-    (volume.abs() > 1e-9 * scale * scale * scale).then(|| Point3::from(origin + moment / volume))
-}
-
 /// Signed volume enclosed by some triangles of `mesh` (positive when wound outward), m^3.
 fn signed_volume(mesh: &TriangleMesh, triangles: &[[u32; 3]]) -> Real {
     let Some(first) = triangles.first() else { return 0.0 };
@@ -176,15 +161,4 @@ fn signed_volume(mesh: &TriangleMesh, triangles: &[[u32; 3]]) -> Real {
             a.dot(&b.cross(&c)) / 6.0
         })
         .sum()
-}
-
-/// The largest extent of the mesh's bounding box, meters.
-fn mesh_scale(mesh: &TriangleMesh) -> Real {
-    let mut lo = Vector3::repeat(Real::INFINITY);
-    let mut hi = Vector3::repeat(Real::NEG_INFINITY);
-    for v in &mesh.vertices {
-        lo = lo.inf(&v.coords);
-        hi = hi.sup(&v.coords);
-    }
-    (hi - lo).max()
 }

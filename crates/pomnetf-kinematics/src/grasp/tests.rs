@@ -97,7 +97,7 @@ fn the_center_of_mass_of_a_mesh_is_its_volume_centroid() {
             .collect(),
         ..object.surface().clone()
     };
-    let centroid = surface::mesh_volume_centroid(&mesh).unwrap();
+    let centroid = mesh.volume_centroid().unwrap();
     assert!((centroid - Point3::new(1.0, 2.0, 3.0)).norm() < 1e-12, "{centroid}");
 }
 
