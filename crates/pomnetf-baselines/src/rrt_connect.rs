@@ -32,7 +32,7 @@ use pomnetf_geometry::sample::uniform_pose;
 use pomnetf_geometry::{Pose, Real};
 use pomnetf_plan::{
     Error, FailureReason, FlowStats, FlowStop, OManipConfig, OManipOutcome, PlanOutcome, PlanStats,
-    PlanValidationConfig, Planner, Problem, Result, RmpConfig, omanip,
+    PlanValidationConfig, Planner, Problem, Result, RmpConfig, lifted_ends, omanip, splice,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -185,8 +185,17 @@ impl Planner for RrtConnect {
         let space = ObjectSpace::new(problem, &cfg.validation.object);
         let path_started = Instant::now();
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-        let mut path =
-            object_path(&space, problem.start(), problem.goal(), cfg, &mut rng, deadline);
+        // The tree joins the poses lifted off the ends that are rests (`pomnetf_plan::rest`).
+        let (start, goal) = (problem.start(), problem.goal());
+        let [lifted_start, lifted_goal] = lifted_ends(problem, cfg.omanip.lift_height);
+        let mut path = object_path(
+            &space,
+            lifted_start.as_ref().unwrap_or(start),
+            lifted_goal.as_ref().unwrap_or(goal),
+            cfg,
+            &mut rng,
+            deadline,
+        );
         let stop = match path.stop {
             RrtStop::Connected => FlowStop::Met,
             RrtStop::IterationLimit | RrtStop::TimeLimit => FlowStop::StepLimit,
@@ -230,7 +239,8 @@ impl Planner for RrtConnect {
             half_paths += t.elapsed();
             res
         };
-        let outcome = omanip(problem, &path.poses, &mut replan, &cfg.omanip, deadline)?;
+        let poses = splice(start, lifted_start.is_some(), path.poses, goal, lifted_goal.is_some());
+        let outcome = omanip(problem, &poses, &mut replan, &cfg.omanip, deadline)?;
         stats.timings.flow_s = (top_path + half_paths).as_secs_f64();
         stats.timings.omanip_s = omanip_started.elapsed().saturating_sub(half_paths).as_secs_f64();
         match outcome {

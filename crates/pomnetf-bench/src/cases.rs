@@ -1,6 +1,12 @@
-//! Seeded planning queries.
+//! Seeded planning queries: pick-and-place cases whose start and goal are stable rests.
+//!
+//! Every end is a stable rest of the object on a support of the scene
+//! ([`pomnetf_geometry::placement::Rests::sample`]: a resting face down on a support
+//! rectangle, collision-free, inside the workspace) that the reachability map marks
+//! reachable, so each case is a real pick-and-place: the object lies somewhere and must end
+//! up lying somewhere else.
 
-use pomnetf_geometry::sample::valid_pose;
+use pomnetf_geometry::placement::{Placement, RestConfig, Rests};
 use pomnetf_geometry::{Object, Pose, Reachability, Real, Scene};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -15,15 +21,34 @@ pub struct Query {
     pub start: Pose,
     /// Goal pose of the object.
     pub goal: Pose,
+    /// What the start rests on.
+    pub start_rest: RestAt,
+    /// What the goal rests on.
+    pub goal_rest: RestAt,
 }
 
-/// Draws up to 10 000 poses for a valid one (in the workspace, collision-free, reachable).
-const POSE_ATTEMPTS: usize = 10_000;
+/// Where a case end rests: a support of the scene and a resting face of the object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RestAt {
+    /// Index into the scene's supports.
+    pub support: usize,
+    /// Index into the object's resting faces ([`Rests::faces`]).
+    pub face: usize,
+}
 
-/// `n` queries, objects taken in turn, each with a valid start and goal (collision-free, inside
-/// the workspace, reachable by `reach`) whose positions are at least `min_separation` meters
-/// apart. The same seed gives the same queries. An object for which no such pair is found in
-/// 1000 tries is skipped for that query.
+impl From<&Placement> for RestAt {
+    fn from(p: &Placement) -> RestAt {
+        RestAt { support: p.support, face: p.face }
+    }
+}
+
+/// Rests drawn per end before an object is given up for one query.
+const REST_ATTEMPTS: usize = 200;
+
+/// `n` queries, objects taken in turn, each with a start and goal that are stable rests
+/// reachable by `reach`, whose positions are at least `min_separation` meters apart. The same
+/// seed gives the same queries. An object without rests, or for which no such pair is found
+/// in 1000 tries, is skipped for that query.
 pub fn random_queries(
     scene: &Scene,
     objects: &[Object],
@@ -37,7 +62,8 @@ pub fn random_queries(
 
 /// [`random_queries`] whose start and goal also pass `accept(object index, pose)`: for example
 /// that the arm can hold the object there ([`pomnetf_plan::hold_at`]). `accept` is asked only
-/// about poses that are otherwise valid, the start before its goal is drawn.
+/// about poses that are otherwise valid, the start before its goal is drawn. The objects'
+/// rests are computed with `RestConfig::default()`.
 pub fn random_queries_where(
     scene: &Scene,
     objects: &[Object],
@@ -47,6 +73,8 @@ pub fn random_queries_where(
     min_separation: Real,
     accept: &mut dyn FnMut(usize, &Pose) -> bool,
 ) -> Vec<Query> {
+    let rests: Vec<Option<Rests>> =
+        objects.iter().map(|o| Rests::new(o, &RestConfig::default()).ok()).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut res = Vec::with_capacity(n);
     if objects.is_empty() {
@@ -54,19 +82,29 @@ pub fn random_queries_where(
     }
     for i in 0..n {
         let k = i % objects.len();
-        let object = &objects[k];
+        let (object, Some(rests)) = (&objects[k], &rests[k]) else { continue };
+        let draw = |rng: &mut ChaCha8Rng| {
+            (0..REST_ATTEMPTS).find_map(|_| {
+                let p = rests.sample(scene, object, 1, rng).into_iter().next()?;
+                (reach.reachability(&p.pose) > 0.0).then_some(p)
+            })
+        };
         for _ in 0..1000 {
-            let Some((start, _)) = valid_pose(scene, object, reach, POSE_ATTEMPTS, &mut rng) else {
-                break;
-            };
-            if !accept(k, &start) {
+            let Some(start) = draw(&mut rng) else { break };
+            if !accept(k, &start.pose) {
                 continue;
             }
-            let Some((goal, _)) = valid_pose(scene, object, reach, POSE_ATTEMPTS, &mut rng) else {
-                break;
-            };
-            if start.translation_distance(&goal) >= min_separation && accept(k, &goal) {
-                res.push(Query { object: k, start, goal });
+            let Some(goal) = draw(&mut rng) else { break };
+            if start.pose.translation_distance(&goal.pose) >= min_separation
+                && accept(k, &goal.pose)
+            {
+                res.push(Query {
+                    object: k,
+                    start: start.pose,
+                    goal: goal.pose,
+                    start_rest: RestAt::from(&start),
+                    goal_rest: RestAt::from(&goal),
+                });
                 break;
             }
         }

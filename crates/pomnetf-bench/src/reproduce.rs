@@ -4,7 +4,8 @@
 //!
 //! Every stage leaves an artefact under the output folder and reuses it while its inputs are
 //! unchanged: `cases/<scene>.json`, `fields/<scene>-<method>/` (a checkpoint and its dataset;
-//! an unfinished one resumes), `results/<scene>-<method>.json` (keyed also by the source
+//! an unfinished one resumes), `results/<scene>-<method>.json` with every solved case's plan in
+//! `plans/<scene>-<method>/<case>.json` (keyed also by the source
 //! revision in [`SOURCE_REVISION_VAR`], so a changed planner plans again; the fields are keyed
 //! by their data, settings and scene only). An interrupted run loses at most the stage it was
 //! in.
@@ -23,6 +24,7 @@ use pomnetf_field::checkpoint;
 use pomnetf_field::eval::FieldEvaluator;
 use pomnetf_geometry::dataset::{self, DatasetConfig};
 use pomnetf_geometry::math::Real;
+use pomnetf_geometry::placement::{RestConfig, Rests};
 use pomnetf_geometry::sample::PairSamplerConfig;
 use pomnetf_geometry::{Object, Pose, Reachability, Scene};
 use pomnetf_kinematics::Robot;
@@ -181,6 +183,9 @@ pub struct CaseFile {
     /// How the arm's hold at both ends was checked ([`crate::profile::CaseSettings::held_ends`]): the robot,
     /// the grasps and the check's settings, or `"not checked"`.
     pub held_ends: String,
+    /// The stable-rest rule every end was drawn and checked with (`RestConfig`, debug form).
+    #[serde(default)]
+    pub rests: String,
     /// Object names (index order of `Query::object`) with their digests and whether seen.
     pub objects: Vec<CaseObject>,
     /// The settings they were drawn with.
@@ -375,6 +380,7 @@ fn case_file(
         scene_digest: scene.digest(),
         reachability: reach.identity(),
         held_ends: held_ends.clone(),
+        rests: format!("{:?}", RestConfig::default()),
         objects: objects.clone(),
         settings: settings.clone(),
         queries,
@@ -385,6 +391,7 @@ fn case_file(
         .and_then(|bytes| serde_json::from_slice::<CaseFile>(&bytes).ok())
         .filter(|c| *c == want(c.queries.clone()))
     {
+        check_case_rests(&path, scene, seen, unseen, &stored)?;
         return Ok(stored);
     }
     let n_unseen = if unseen.is_empty() {
@@ -430,6 +437,35 @@ fn case_file(
         .with_context(|| format!("{}", path.display()))?;
     dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
     Ok(cases)
+}
+
+/// Every end of `cases` must be a stable rest of its object (a case is a pick-and-place): a
+/// clear error naming the file and the query otherwise.
+fn check_case_rests(
+    path: &Path,
+    scene: &Scene,
+    seen: &[Object],
+    unseen: &[Object],
+    cases: &CaseFile,
+) -> anyhow::Result<()> {
+    let objects: Vec<&Object> = seen.iter().chain(unseen).collect();
+    for (i, q) in cases.queries.iter().enumerate() {
+        let Some(object) = objects.get(q.object) else {
+            anyhow::bail!("{}: queries[{i}].object {} names no object", path.display(), q.object);
+        };
+        let rests = Rests::new(object, &RestConfig::default())
+            .with_context(|| format!("{}: queries[{i}]", path.display()))?;
+        for (end, pose) in [("start", &q.start), ("goal", &q.goal)] {
+            if let Err(why) = rests.rest_of(scene, object, pose) {
+                anyhow::bail!(
+                    "{}: queries[{i}].{end} is not a stable rest of `{}`: {why}",
+                    path.display(),
+                    object.name
+                );
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The case filter of [`crate::profile::CaseSettings::held_ends`] for `objects` (their grasps in `grasps`): true
@@ -513,14 +549,32 @@ fn run_method(
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     bar.set_message(format!("{} {}", scene.name, method.name()));
+    let rests: Vec<Option<Rests>> =
+        objects.iter().map(|o| Rests::new(o, &RestConfig::default()).ok()).collect();
+    // Every solved case's plan, as `plans/<scene>-<method>/<case>.json` (a fresh folder).
+    let plans_dir = plans_dir(&opts.out_dir, scene, method);
+    if plans_dir.exists() {
+        std::fs::remove_dir_all(&plans_dir).with_context(|| format!("{}", plans_dir.display()))?;
+    }
+    std::fs::create_dir_all(&plans_dir).with_context(|| format!("{}", plans_dir.display()))?;
     let mut records = Vec::with_capacity(cases.queries.len());
     for (i, q) in cases.queries.iter().enumerate() {
         let object = objects[q.object];
         let planner = &planners[q.object];
-        let problem = Problem::new(scene, object, robot, &grasps[q.object], q.start, q.goal)?
+        let mut problem = Problem::new(scene, object, robot, &grasps[q.object], q.start, q.goal)?
             .with_reachability(reach)
             .with_limits(Limits { time_s: time_limit_s })?;
-        records.push(record(i, object, cases.objects[q.object].seen, planner.plan(&problem)?));
+        if let Some(r) = &rests[q.object] {
+            problem = problem.with_rests(r);
+        }
+        let outcome = planner.plan(&problem)?;
+        if let Some(plan) = outcome.plan() {
+            let file = plans_dir.join(format!("{i}.json"));
+            let text = serde_json::to_string(plan).expect("plans serialize");
+            dataset::write_atomic(&file, text.as_bytes())
+                .with_context(|| format!("{}", file.display()))?;
+        }
+        records.push(record(i, object, cases.objects[q.object].seen, outcome));
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -531,6 +585,11 @@ fn run_method(
     dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
     let summary = summarize(&stored.records);
     Ok(MethodResults { method, reused: false, summary, records: stored.records })
+}
+
+/// The folder of a method's stored plans on a scene's cases.
+pub fn plans_dir(out_dir: &Path, scene: &Scene, method: Method) -> PathBuf {
+    out_dir.join("plans").join(format!("{}-{}", scene.name, method.name()))
 }
 
 fn record(case: usize, object: &Object, seen: bool, outcome: PlanOutcome) -> CaseRecord {

@@ -5,6 +5,8 @@
 //!   optional [`Attached`] object (a grasped object moving with the tool) against the obstacles
 //!   and the arm. Returns the first [`Contact`] found, or `None`.
 //! - [`check_q`]: the same at a configuration, with a [`CollisionWorkspace`].
+//! - [`object_contact`]: every link, the hand's included, against an object the hand does not
+//!   hold (resting at a regrasp pose).
 //! - [`ToolBody`]: the links rigid with the tool frame, checked against a scene at a tool pose
 //!   alone, before any IK: where they touch an obstacle no configuration reaching that tool
 //!   pose is collision-free.
@@ -148,6 +150,38 @@ pub fn check_frames(
         placed.place(robot, &scene.world_from_base, frames);
         placed.first_contact(robot, scene, frames, attached, cfg)
     })
+}
+
+/// The first link of the robot at `frames` (`base_from_frame`, from [`fk_into`]; the base at
+/// `world_from_base`) whose shapes touch `object` at `world_from_obj` (closer than `margin`),
+/// every link checked, the hand and fingers included: the check of an object the hand does
+/// not hold (one resting where the hand let it go). `None` when free.
+pub fn object_contact(
+    robot: &Robot,
+    world_from_base: &Isometry3<Real>,
+    frames: &[Isometry3<Real>],
+    object: &Object,
+    world_from_obj: &Isometry3<Real>,
+    margin: Real,
+) -> Option<usize> {
+    assert_eq!(frames.len(), robot.n_frames(), "frames from fk_into");
+    let shape = object.collision();
+    let obj_aabb = shape.compute_aabb(world_from_obj).loosened(margin.max(0.0));
+    for (link, frame) in robot.frames().iter().enumerate() {
+        if frame.shapes.is_empty() {
+            continue;
+        }
+        let world_from_link = world_from_base * frames[link];
+        for s in &frame.shapes {
+            let pose = world_from_link * s.link_from_shape;
+            if shape_aabb(&pose, &s.shape).intersects(&obj_aabb)
+                && touches(&pose, &s.shape, world_from_obj, shape, margin)
+            {
+                return Some(link);
+            }
+        }
+    }
+    None
 }
 
 thread_local! {

@@ -392,6 +392,46 @@ impl Robot {
         q
     }
 
+    /// The robot with its parallel-jaw hand open to `opening` meters: every held prismatic
+    /// joint that mimics no other (for the Panda, `panda_finger_joint1`) at `opening / 2`,
+    /// clamped into its limits, and the joints that mimic it updated (the Panda's second
+    /// finger). Used to check the hand as it is at a grasp (fingers at the grasp's width while
+    /// carrying, at its opening when letting go). The self-collision pairs are kept: the
+    /// fingers are rigid with the tool frame, so their pairs do not change with the opening.
+    pub fn with_opening(&self, opening: Real) -> Robot {
+        let mut res = self.clone();
+        let mut changed = false;
+        for k in 0..res.held.len() {
+            let h = &res.held[k];
+            if h.kind == JointKind::Prismatic && h.mimic.is_none() {
+                let value = (opening / 2.0).clamp(h.lower, h.upper);
+                changed |= value != h.value;
+                res.held[k].value = value;
+            }
+        }
+        if !changed {
+            return res;
+        }
+        for k in 0..res.held.len() {
+            if let Some((of, multiplier, offset)) = res.held[k].mimic {
+                res.held[k].value = multiplier * res.held[of].value + offset;
+            }
+        }
+        for h in &res.held {
+            res.frames[h.frame].parent_from_origin =
+                h.parent_from_origin * h.kind.motion(&h.axis, h.value);
+        }
+        res.digest = digest_hex(
+            format!(
+                "{}|{:?}",
+                res.digest,
+                res.held.iter().map(|h| (&h.name, h.value)).collect::<Vec<_>>()
+            )
+            .as_bytes(),
+        );
+        res
+    }
+
     /// The robot with the held (off-chain) joint `name` at `value` (radians or meters), and
     /// the held joints that mimic it updated. For the Panda, `panda_finger_joint1` at `w / 2`
     /// opens the hand to width `w`.

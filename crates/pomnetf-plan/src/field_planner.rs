@@ -19,6 +19,7 @@ use crate::finish::{PlanTail, deadline_after};
 use crate::flow::{FlowConfig, object_path_within};
 use crate::omanip::{OManipConfig, OManipOutcome, omanip};
 use crate::plan::{FailureReason, FlowStats, PlanOutcome, PlanStats, Planner, Problem};
+use crate::rest::{lifted_ends, splice};
 use crate::rmp::RmpConfig;
 use crate::validate::PlanValidationConfig;
 
@@ -112,10 +113,13 @@ impl<F: TimeField> Planner for FieldPlanner<F> {
         let fail = |reason: FailureReason, stats: PlanStats| Ok(tail.fail(reason, stats));
         let flow_started = Instant::now();
         let workspace = &problem.scene().workspace;
+        // The flow joins the poses lifted off the ends that are rests (see `crate::rest`).
+        let (start, goal) = (problem.start(), problem.goal());
+        let [lifted_start, lifted_goal] = lifted_ends(problem, self.cfg.omanip.lift_height);
         let path = object_path_within(
             &self.field,
-            problem.start(),
-            problem.goal(),
+            lifted_start.as_ref().unwrap_or(start),
+            lifted_goal.as_ref().unwrap_or(goal),
             &self.cfg.flow,
             workspace,
         );
@@ -139,7 +143,8 @@ impl<F: TimeField> Planner for FieldPlanner<F> {
             half_flows += t.elapsed();
             half.met().then_some(half.poses)
         };
-        let outcome = omanip(problem, &path.poses, &mut replan, &self.cfg.omanip, deadline)?;
+        let poses = splice(start, lifted_start.is_some(), path.poses, goal, lifted_goal.is_some());
+        let outcome = omanip(problem, &poses, &mut replan, &self.cfg.omanip, deadline)?;
         let omanip_time = omanip_started.elapsed();
         stats.timings.flow_s = (top_flow + half_flows).as_secs_f64();
         stats.timings.omanip_s = omanip_time.saturating_sub(half_flows).as_secs_f64();

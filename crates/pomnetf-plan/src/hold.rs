@@ -25,7 +25,8 @@ pub struct HoldConfig {
 
 /// The first of `grasps` (best first) with which `robot` holds `object` at `pose` in `scene`,
 /// and the arm's configuration: an IK solution from home (then random restarts) whose arm and
-/// attached object are collision-free. `None` when no grasp has one.
+/// attached object are collision-free, the fingers at the grasp's width. `None` when no grasp
+/// has one.
 pub fn hold_at(
     scene: &Scene,
     object: &Object,
@@ -51,7 +52,11 @@ pub fn hold_at(
             continue;
         }
         let attached = Attached { object, tool_from_obj: grasp.obj_from_grasp.inverse() };
-        if check_q(robot, scene, &q, Some(&attached), &cfg.collision, &mut collision_ws).is_none() {
+        // The fingers closed on the object, at the grasp's width.
+        let holding = robot.with_opening(grasp.width);
+        if check_q(&holding, scene, &q, Some(&attached), &cfg.collision, &mut collision_ws)
+            .is_none()
+        {
             return Some((index, q));
         }
     }

@@ -8,6 +8,7 @@ pub mod flow;
 pub mod hold;
 pub mod omanip;
 pub mod plan;
+pub mod rest;
 pub mod rmp;
 pub mod transit;
 pub mod validate;
@@ -24,6 +25,7 @@ pub use plan::{
     Failure, FailureReason, FlowStats, Limits, OManipStats, PLAN_SCHEMA, Plan, PlanGrasp,
     PlanOutcome, PlanStats, Planner, Problem, Regrasp, Segment, SmoothingStats, Timings,
 };
+pub use rest::{lift_off, lifted_ends, splice, via_lifts};
 pub use rmp::{Fallback, RmpConfig, RmpReport, RmpStats, RmpStatus, poses_at, smooth_segment};
 pub use transit::TransitConfig;
 pub use validate::{

@@ -18,24 +18,28 @@
 //! object [`Attached`] (arm and held object collision-free, limits, continuity). The first
 //! grasp that passes gives the motion.
 //!
-//! When no grasp passes, decouple proposes the intermediate pose p_c: the start rotated in
-//! place about the rotation axis (roll, pitch or yaw) whose angle is farthest from its goal
-//! value, that angle set to the goal's (paper Sec. III-E). OManip then recurses on
-//! (p_s, p_c) and (p_c, p_g), each half's object path from the path function, down to
-//! [`OManipConfig::max_depth`] levels; the halves' motions are joined at p_c. Where the grasp
-//! changes at p_c the plan has a [`Regrasp`].
+//! When no grasp passes, decouple proposes the intermediate pose p_c where the object is set
+//! down, let go of and taken again: always a stable rest on a support of the scene
+//! ([`pomnetf_geometry::placement::Rests::nearest`]: the face and yaw closest to the proposed
+//! orientation, on the support under the proposed position), never a pose in mid-air. Alg. 1's
+//! proposal is the start rotated in place about the rotation axis (roll, pitch or yaw) whose
+//! angle is farthest from its goal value, that angle set to the goal's (paper Sec. III-E):
+//! realised as putting the object down where it is on the resting face (and yaw) nearest to that
+//! rotation, and picking it up again with another grasp. OManip then recurses on (p_s, p_c) and
+//! (p_c, p_g), each half's object path from the path function between the poses lifted off the
+//! rests ([`crate::rest::via_lifts`]: a straight lift off the support, the path function, a
+//! straight lowering), down to [`OManipConfig::max_depth`] levels; the halves' motions are
+//! joined at p_c. Where the grasp changes at p_c the plan has a [`Regrasp`].
 //!
-//! Before those in-place rotations (an extension where the paper is silent, on by default with
-//! [`OManipConfig::split_on_path`]), decouple splits the path itself: the grasp that carried the
-//! object farthest along it keeps its motion up to a few waypoints before where it stopped (and
-//! before any collision of that motion), the object is set down there, and the rest of the same
-//! path is solved recursively from that configuration, with a regrasp where another grasp
-//! takes over. It needs no replanned object path, so it also serves baselines whose path
-//! function is a straight line. Then ([`OManipConfig::clearance_splits`]) the same path is
-//! split at the waypoints of its middle where the object is farthest from the obstacles,
-//! where the arm has the most room to let go and take it again, both parts solved
-//! recursively.
-//!
+//! Before those in-place rotations (extensions where the paper is silent, on by default), the
+//! object is set down near the path itself: [`OManipConfig::split_on_path`] on the rest under
+//! the waypoint where the grasp that carried the object farthest along the path stopped (backed
+//! off by a few waypoints), then ([`OManipConfig::clearance_splits`]) on the rests under the
+//! waypoints of the path's middle where the object is farthest from the obstacles, where the
+//! arm has the most room to let go and take it again; each split solves both halves
+//! recursively as above. Rests within 5 mm and 0.05 rad of an end or of an earlier candidate
+//! are not tried again.
+
 //! # Choices where the paper is silent
 //!
 //! - Alg. 1 as printed calls decouple inside the grasp loop, after each failing grasp; since
@@ -52,17 +56,20 @@
 //! - When the in-place rotation would reach an end of the sub-problem already (a sub-problem
 //!   that is itself one in-place rotation), p_c is the halfway rotation about that axis; a
 //!   sub-problem with no rotation to separate (translation only) is not decoupled.
-//! - A regrasp: the object rests at p_c (it is not checked to be supported there); the hand
-//!   lets go, and the arm moves in joint space (linearly, at most
-//!   [`OManipConfig::transit_step`] per waypoint) from the last configuration of the first
-//!   grasp to the first of the next, with the hand free: checked against the scene and itself,
-//!   and the arm's links other than the hand against the object resting at p_c
+//! - A regrasp: the object rests at p_c (a stable rest, which the validator checks); the hand
+//!   opens to the wider of the two grasps' openings and the arm moves in joint space (linearly,
+//!   at most [`OManipConfig::transit_step`] per waypoint) from the last configuration of the
+//!   first grasp to the first of the next, checked against the scene and itself, and every link,
+//!   the open hand and its fingers included, against the object resting at p_c
 //!   ([`crate::validate::check_transit`]). When that straight transit collides, one is
 //!   searched ([`crate::transit`]: RRT-Connect in joint space, [`OManipConfig::transit`]), but
 //!   only after the next grasp's own motion has passed, and at most
 //!   [`TransitConfig::max_searches`] times per call (once they are spent, a colliding
-//!   straight transit fails the grasp before its motion is followed). Approach and retreat motions of the hand
-//!   are not planned.
+//!   straight transit fails the grasp before its motion is followed). Approach and retreat
+//!   motions of the hand are not planned.
+//! - While the object is carried the fingers are at the grasp's width
+//!   ([`pomnetf_kinematics::Robot::with_opening`]), so they are checked against the scene
+//!   where they really are.
 //! - For each grasp, the hand's own body (the links rigid with the tool frame,
 //!   [`ToolBody`]) must be clear of the obstacles at both ends of the path and both ends'
 //!   targets within the arm's reach bound, checked without IK; then the hand must reach the
@@ -80,6 +87,7 @@
 //!   apart; each smoothed segment is re-validated and falls back to its IK waypoints.
 
 use std::collections::{HashMap, HashSet};
+use std::rc::Rc;
 use std::time::Instant;
 
 use pomnetf_geometry::math::{Isometry3, Vector3};
@@ -87,7 +95,7 @@ use pomnetf_geometry::{Pose, PoseMetric, Real};
 use pomnetf_kinematics::collision::{CollisionWorkspace, check_q};
 use pomnetf_kinematics::ik::{self, IkWorkspace, TrajectoryFailureKind, TrajectoryOutcome};
 use pomnetf_kinematics::{
-    Attached, IkConfig, PathCheck, PathCheckConfig, ToolBody, check_joint_path,
+    Attached, IkConfig, PathCheck, PathCheckConfig, Robot, ToolBody, check_joint_path,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -95,6 +103,7 @@ use serde::Deserialize;
 
 use crate::error::{Error, Result};
 use crate::plan::{FailureReason, OManipStats, Problem, Regrasp, Segment, SmoothingStats};
+use crate::rest::{ProblemRests, via_lifts};
 use crate::rmp::{RmpConfig, poses_at, smooth_segment};
 use crate::transit::{TransitConfig, TransitProblem, search_transit, straight_transit};
 use crate::validate::{
@@ -113,22 +122,26 @@ pub struct OManipConfig {
     /// Alg. 1's single in-place rotation at the start; more add the other in-place rotations at
     /// the start and then at the goal, tried when the earlier ones give no motion. Default: 4.
     pub decouple_candidates: usize,
-    /// Whether decouple first tries a split on the object path itself: at the waypoint where
-    /// the grasp that carried the object farthest along the path stopped, backed off by
-    /// [`OManipConfig::split_backoff`] waypoints, the object is set down and regrasped; the
-    /// first half is that prefix of the path, the second the rest of it (not replanned). Tried
-    /// before the in-place rotations, and only when that grasp carried the object past the
-    /// path's first waypoint and stopped before its last. Default: true.
+    /// Whether decouple first sets the object down near the path itself: on the stable rest
+    /// nearest to the waypoint where the grasp that carried the object farthest along the path
+    /// stopped, backed off by [`OManipConfig::split_backoff`] waypoints; both halves are
+    /// replanned to and from that rest. Tried before the in-place rotations, and only when that
+    /// grasp carried the object past the path's first waypoint and stopped before its last.
+    /// Default: true.
     pub split_on_path: bool,
     /// Waypoints a path split backs off from where the farthest grasp stopped, so that the
     /// regrasp pose is not at the edge of that grasp's reach. Default: 3.
     pub split_backoff: usize,
-    /// Further splits of the object path itself, after [`OManipConfig::split_on_path`]'s and
-    /// before the in-place rotations: at the waypoints of the path's middle three fifths where
-    /// the object is farthest from the obstacles (the arm has the most room to let go and take
-    /// it again), at least a fifth of the path apart, each half solved recursively. 0: none.
-    /// Default: 3.
+    /// Further set-downs near the path, after [`OManipConfig::split_on_path`]'s and before the
+    /// in-place rotations: on the rests nearest to the waypoints of the path's middle three
+    /// fifths where the object is farthest from the obstacles (the arm has the most room to let
+    /// go and take it again), at least a fifth of the path apart, each half solved
+    /// recursively. 0: none. Default: 3.
     pub clearance_splits: usize,
+    /// How far the object is lifted off a stable rest (and lowered onto one) along the
+    /// support's normal before the path function takes over, m (see [`crate::rest`]); 0 lets
+    /// the path function start at the rest itself. Default: 0.03.
+    pub lift_height: Real,
     /// Largest translation between IK waypoints along the object path, m. Default: 0.01.
     pub waypoint_translation: Real,
     /// Largest rotation between IK waypoints, rad. Default: 0.05 (about 3 degrees).
@@ -197,6 +210,7 @@ impl Default for OManipConfig {
             split_on_path: true,
             split_backoff: 3,
             clearance_splits: 3,
+            lift_height: 0.03,
             waypoint_translation: 0.01,
             waypoint_rotation: 0.05,
             max_joint_step: 0.3,
@@ -231,6 +245,13 @@ impl OManipConfig {
                     reason: "must be positive",
                 });
             }
+        }
+        if !(self.lift_height.is_finite() && self.lift_height >= 0.0) {
+            return Err(Error::InvalidValue {
+                what: "omanip.lift_height".into(),
+                value: self.lift_height,
+                reason: "must be finite and at least 0",
+            });
         }
         if self.decouple_candidates == 0 {
             return Err(Error::InvalidValue {
@@ -362,6 +383,9 @@ pub fn omanip(
         rng: ChaCha8Rng::seed_from_u64(cfg.ik.seed),
         depth_limit: 0,
         no_grasp: HashMap::new(),
+        rests: crate::rest::problem_rests(problem),
+        holding: HashMap::new(),
+        open_hands: HashMap::new(),
     };
     // Iterative deepening: the plans with the fewest decouple levels are found first (a cheap
     // in-place rotation before a deep chain of path splits), and the paths on which no grasp
@@ -446,6 +470,12 @@ struct Ctx<'c, 'a> {
     /// The (sub-)paths, by [`PathKey`], on which every grasp failed in an earlier pass, with
     /// the farthest partial motion found on them.
     no_grasp: HashMap<PathKey, Option<Partial>>,
+    /// The object's stable rests (regrasp poses are rests), if it has any.
+    rests: Option<ProblemRests<'a>>,
+    /// The robot with its fingers at each grasp's width (carrying), by grasp index.
+    holding: HashMap<usize, Rc<Robot>>,
+    /// The robot with its hand open to a transit's opening, by the opening's bits.
+    open_hands: HashMap<u64, Rc<Robot>>,
 }
 
 /// A dense (sub-)path and the arm's state at its start, as [`Ctx::no_grasp`] knows them: its
@@ -514,7 +544,7 @@ impl Ctx<'_, '_> {
         let mut farthest: Option<Partial> = known.flatten();
         let mut note = |partial: Option<Partial>| {
             if let Some(p) = partial
-                && p.joint_path.len() > farthest.as_ref().map_or(0, |f| f.joint_path.len())
+                && p.waypoints > farthest.as_ref().map_or(0, |f| f.waypoints)
             {
                 farthest = Some(p);
             }
@@ -546,50 +576,59 @@ impl Ctx<'_, '_> {
         if depth >= self.depth_limit {
             return Ok(None);
         }
+        // Where the object is set down: stable rests near where the farthest grasp stopped,
+        // under the path's waypoints of most clearance, and the in-place rotations of Alg. 1
+        // (each put down on its nearest rest), in that order.
+        let (start, goal) = (path[0], *path.last().expect("a path has poses"));
+        let mut targets: Vec<(Pose, Split)> = Vec::new();
         if let Some(partial) = farthest.filter(|_| self.cfg.split_on_path) {
-            if let Some(chain) = self.split_on_path(&dense, partial, held, depth)? {
+            let m = partial.waypoints.saturating_sub(1).saturating_sub(self.cfg.split_backoff);
+            if m >= 1 && m + 1 < dense.len() {
+                targets.push((dense[m], Split::OnPath));
+            }
+        }
+        if n_grasps > 0 {
+            targets.extend(
+                self.clearance_waypoints(&dense).into_iter().map(|i| (dense[i], Split::Clearance)),
+            );
+        }
+        targets.extend(
+            decouple_candidates(&start, &goal)
+                .into_iter()
+                .take(self.cfg.decouple_candidates)
+                .map(|p| (p, Split::InPlace)),
+        );
+        let mut tried = vec![start, goal];
+        for (target, kind) in targets {
+            if Instant::now() > self.deadline {
+                self.timed_out = true;
+                return Ok(None);
+            }
+            let Some(mid) = self.rest_near(&target) else { continue };
+            if tried.iter().any(|t| same_place(t, &mid)) {
+                continue;
+            }
+            tried.push(mid);
+            match kind {
+                Split::OnPath => self.stats.path_splits += 1,
+                Split::Clearance => self.stats.clearance_splits += 1,
+                Split::InPlace => {}
+            }
+            if let Some(chain) = self.split_at(&start, &mid, &goal, held, depth)? {
                 return Ok(Some(chain));
             }
             if self.timed_out {
                 return Ok(None);
             }
         }
-        if n_grasps > 0 {
-            for mid in self.clearance_waypoints(&dense) {
-                if Instant::now() > self.deadline {
-                    self.timed_out = true;
-                    return Ok(None);
-                }
-                if let Some(chain) = self.split_at_waypoint(&dense, mid, held, depth)? {
-                    return Ok(Some(chain));
-                }
-                if self.timed_out {
-                    return Ok(None);
-                }
-            }
-        }
-        let (start, goal) = (path[0], *path.last().expect("a path has poses"));
-        let scene = self.problem.scene();
-        let candidates = decouple_candidates(&start, &goal);
-        for mid in candidates.into_iter().take(self.cfg.decouple_candidates) {
-            if Instant::now() > self.deadline {
-                self.timed_out = true;
-                return Ok(None);
-            }
-            if !scene.in_workspace(&mid)
-                || pomnetf_geometry::distance::signed_distance(
-                    scene,
-                    self.problem.object(),
-                    &mid.to_isometry(),
-                ) <= 0.0
-            {
-                continue;
-            }
-            if let Some(chain) = self.split_at(&start, &mid, &goal, held, depth)? {
-                return Ok(Some(chain));
-            }
-        }
         Ok(None)
+    }
+
+    /// The stable rest nearest to `target` (on a support under it, the face and yaw closest to
+    /// its orientation), where the object can be set down; `None` without one.
+    fn rest_near(&self, target: &Pose) -> Option<Pose> {
+        let rests = self.rests.as_deref()?;
+        rests.nearest(self.problem.scene(), self.problem.object(), target).map(|p| p.pose)
     }
 
     /// Both halves of a decouple at `mid`, each solved recursively, joined.
@@ -612,79 +651,6 @@ impl Ctx<'_, '_> {
             return Ok(None);
         };
         Ok(Some(join(first, second, mid)))
-    }
-
-    /// Decouple on the path itself: the farthest grasp's motion carries the object along the
-    /// first part of `dense` up to a waypoint `mid` (where it stopped, backed off, and before
-    /// any collision of its motion), the rest of the path from there is solved recursively
-    /// from that configuration, and the two joined (a regrasp at `mid` unless the same grasp
-    /// goes on).
-    fn split_on_path(
-        &mut self,
-        dense: &[Pose],
-        mut partial: Partial,
-        held: Option<&Held>,
-        depth: usize,
-    ) -> Result<Option<Chain>> {
-        let problem = self.problem;
-        let obj_from_grasp = problem.grasps()[partial.grasp].obj_from_grasp;
-        let attached =
-            Attached { object: problem.object(), tool_from_obj: obj_from_grasp.inverse() };
-        // Its waypoints past the first collision (IK failures leave the prefix unchecked)
-        // are not kept; two tries.
-        let mut end = partial.joint_path.len();
-        let mut mid = None;
-        for _ in 0..2 {
-            let Some(m) = (end.saturating_sub(1)).checked_sub(self.cfg.split_backoff) else {
-                break;
-            };
-            if m < 1 || m + 1 >= dense.len() {
-                break;
-            }
-            match check_joint_path(
-                problem.robot(),
-                problem.scene(),
-                &partial.joint_path[..=m],
-                Some(&attached),
-                &self.cfg.path_check,
-            ) {
-                PathCheck::Valid => {
-                    mid = Some(m);
-                    break;
-                }
-                PathCheck::Invalid(f) => end = f.index,
-            }
-        }
-        let Some(mid) = mid else { return Ok(None) };
-        if partial.transit_pending {
-            let (Some(h), Some(q0)) = (held, partial.joint_path.first()) else {
-                return Ok(None);
-            };
-            let q0 = q0.clone();
-            match self.search_transit(&dense[0], &h.q, &q0) {
-                Some(t) => partial.lead_transit = Some(t),
-                None => return Ok(None),
-            }
-        }
-        self.stats.decouples += 1;
-        self.stats.path_splits += 1;
-        let mut joint_path = partial.joint_path;
-        joint_path.truncate(mid + 1);
-        let first = Chain {
-            segments: vec![Segment {
-                grasp: problem.plan_grasp(partial.grasp),
-                object_path: dense[..=mid].to_vec(),
-                joint_path,
-                smoothed: false,
-            }],
-            regrasps: Vec::new(),
-            lead_transit: partial.lead_transit,
-        };
-        let held_mid = chain_end(&first);
-        let Some(second) = self.solve(&dense[mid..], Some(&held_mid), depth + 1)? else {
-            return Ok(None);
-        };
-        Ok(Some(join(first, second, &dense[mid])))
     }
 
     /// The waypoints of [`OManipConfig::clearance_splits`]: interior waypoints of `dense` in
@@ -721,36 +687,19 @@ impl Ctx<'_, '_> {
         picked
     }
 
-    /// Decouple at waypoint `mid` of `dense`: both parts of the same path solved recursively
-    /// (the second from the configuration the first ends in), joined at `dense[mid]`.
-    fn split_at_waypoint(
-        &mut self,
-        dense: &[Pose],
-        mid: usize,
-        held: Option<&Held>,
-        depth: usize,
-    ) -> Result<Option<Chain>> {
-        self.stats.decouples += 1;
-        self.stats.clearance_splits += 1;
-        let Some(first) = self.solve(&dense[..=mid], held, depth + 1)? else {
-            return Ok(None);
-        };
-        let held_mid = chain_end(&first);
-        let Some(second) = self.solve(&dense[mid..], Some(&held_mid), depth + 1)? else {
-            return Ok(None);
-        };
-        Ok(Some(join(first, second, &dense[mid])))
-    }
-
+    /// The object path of a half from `a` to `b`: the path function between the poses lifted
+    /// off the ends that are rests, with the lift and the lowering around it ([`via_lifts`]).
     fn replan_half(&mut self, a: &Pose, b: &Pose) -> Option<Vec<Pose>> {
         self.stats.replans += 1;
-        let res = (self.replan)(a, b).filter(|p| {
-            let metric = PoseMetric::default();
-            p.len() >= 2
-                && p.iter().all(Pose::is_finite)
-                && metric.distance(&p[0], a) < 1e-6
-                && metric.distance(p.last().expect("len >= 2"), b) < 1e-6
-        });
+        let rests = self.rests.as_deref();
+        let res = via_lifts(self.problem, rests, self.cfg.lift_height, a, b, &mut *self.replan)
+            .filter(|p| {
+                let metric = PoseMetric::default();
+                p.len() >= 2
+                    && p.iter().all(Pose::is_finite)
+                    && metric.distance(&p[0], a) < 1e-6
+                    && metric.distance(p.last().expect("len >= 2"), b) < 1e-6
+            });
         if res.is_none() {
             self.stats.replan_failures += 1;
         }
@@ -798,7 +747,7 @@ impl Ctx<'_, '_> {
         // configuration seeds the second try at the first waypoint (the same IK branch).
         let seed_last: &[Real] = if continuing { &held.expect("continuing").q } else { &home };
         let quick = screen == Screen::Quick && !continuing;
-        let Some(q_last) = self.free_ik(&last_target, seed_last, &attached, quick) else {
+        let Some(q_last) = self.free_ik(&last_target, seed_last, grasp, &attached, quick) else {
             if quick && self.cfg.screen_restarts < self.cfg.ik.restarts {
                 return Ok(Tried::Deferred);
             }
@@ -821,7 +770,7 @@ impl Ctx<'_, '_> {
                 1 => q_last.clone(),
                 _ => robot.random_q(&mut self.rng),
             };
-            let Some(q0) = self.free_ik(&targets[0], &seed, &attached, false) else {
+            let Some(q0) = self.free_ik(&targets[0], &seed, grasp, &attached, false) else {
                 continue;
             };
             if continuing && held.is_some_and(|h| h.q != q0) {
@@ -842,26 +791,38 @@ impl Ctx<'_, '_> {
         Ok(Tried::Failed)
     }
 
-    /// Keeps `joint_path` as the grasp's partial motion when longer than the one kept.
-    fn keep_partial(
-        &mut self,
-        grasp: usize,
-        joint_path: Vec<Vec<Real>>,
-        lead_transit: &Option<Vec<Vec<Real>>>,
-        transit_pending: bool,
-    ) {
-        if self.cfg.split_on_path
-            && joint_path.len() > self.partial.as_ref().map_or(1, |p| p.joint_path.len())
-        {
-            let lead_transit = lead_transit.clone();
-            self.partial = Some(Partial { grasp, joint_path, lead_transit, transit_pending });
+    /// Keeps a motion of `waypoints` along the path as the grasp's partial motion when longer
+    /// than the one kept.
+    fn keep_partial(&mut self, waypoints: usize) {
+        if self.cfg.split_on_path && waypoints > self.partial.as_ref().map_or(1, |p| p.waypoints) {
+            self.partial = Some(Partial { waypoints });
         }
     }
 
-    /// How a regrasp transit with the object resting at `rest` is checked.
-    fn transit_problem<'t>(&'t self, rest: &'t Pose) -> TransitProblem<'t> {
+    /// The robot with its fingers at grasp `grasp`'s width, as it carries the object.
+    fn holding(&mut self, grasp: usize) -> Rc<Robot> {
+        let width = self.problem.grasps()[grasp].width;
+        let robot = self.problem.robot();
+        self.holding.entry(grasp).or_insert_with(|| Rc::new(robot.with_opening(width))).clone()
+    }
+
+    /// The robot with its hand open for the transit from grasp `before` to grasp `after`: the
+    /// wider of their openings.
+    fn open_hand(&mut self, before: usize, after: usize) -> Rc<Robot> {
+        let grasps = self.problem.grasps();
+        let opening = grasps[before].opening.max(grasps[after].opening);
+        let robot = self.problem.robot();
+        self.open_hands
+            .entry(opening.to_bits())
+            .or_insert_with(|| Rc::new(robot.with_opening(opening)))
+            .clone()
+    }
+
+    /// How a regrasp transit with the object resting at `rest` is checked, the hand open as in
+    /// `open_hand`.
+    fn transit_problem<'t>(&'t self, rest: &'t Pose, open_hand: &'t Robot) -> TransitProblem<'t> {
         TransitProblem {
-            robot: self.problem.robot(),
+            robot: open_hand,
             scene: self.problem.scene(),
             object: self.problem.object(),
             rest,
@@ -872,7 +833,13 @@ impl Ctx<'_, '_> {
 
     /// A searched transit from `a` to `b` (the object resting at `rest`), within this call's
     /// budget of searches.
-    fn search_transit(&mut self, rest: &Pose, a: &[Real], b: &[Real]) -> Option<Vec<Vec<Real>>> {
+    fn search_transit(
+        &mut self,
+        rest: &Pose,
+        open_hand: &Robot,
+        a: &[Real],
+        b: &[Real],
+    ) -> Option<Vec<Vec<Real>>> {
         if self.searched_transits >= self.cfg.transit.max_searches {
             return None;
         }
@@ -880,7 +847,7 @@ impl Ctx<'_, '_> {
         self.stats.searched_transits += 1;
         let cfg = self.cfg.transit.clone();
         let mut rng = ChaCha8Rng::seed_from_u64(self.rng.random());
-        let found = search_transit(&self.transit_problem(rest), a, b, &cfg, &mut rng);
+        let found = search_transit(&self.transit_problem(rest, open_hand), a, b, &cfg, &mut rng);
         if found.is_some() {
             self.stats.found_transits += 1;
         }
@@ -909,9 +876,11 @@ impl Ctx<'_, '_> {
         &mut self,
         target: &Isometry3<Real>,
         seed: &[Real],
+        grasp: usize,
         attached: &Attached<'_>,
         screen: bool,
     ) -> Option<Vec<Real>> {
+        let holding = self.holding(grasp);
         let ik_cfg = if screen { &self.screen_ik } else { &self.cfg.ik };
         let problem = self.problem;
         let robot = problem.robot();
@@ -920,7 +889,7 @@ impl Ctx<'_, '_> {
             ik::solve_with(robot, target, seed, ik_cfg, &mut self.rng, &mut self.ik_ws, &mut q);
         let free = report.solved
             && check_q(
-                robot,
+                &holding,
                 problem.scene(),
                 &q,
                 Some(attached),
@@ -950,8 +919,9 @@ impl Ctx<'_, '_> {
         // the motion.
         let mut lead_transit = None;
         let mut transit_pending = false;
-        if let Some(h) = held.filter(|h| h.grasp != grasp) {
-            match straight_transit(&self.transit_problem(&dense[0]), &h.q, q0) {
+        let open_hand = held.filter(|h| h.grasp != grasp).map(|h| self.open_hand(h.grasp, grasp));
+        if let (Some(h), Some(hand)) = (held, &open_hand) {
+            match straight_transit(&self.transit_problem(&dense[0], hand), &h.q, q0) {
                 Some(t) => lead_transit = Some(t),
                 // With the budget of searches spent, the straight transit's collision is final
                 // (no motion is followed that no search could join).
@@ -969,7 +939,7 @@ impl Ctx<'_, '_> {
             TrajectoryOutcome::Solved(path) => path,
             TrajectoryOutcome::Failed(f) => {
                 self.stats.waypoints += f.index;
-                self.keep_partial(grasp, f.solved, &lead_transit, transit_pending);
+                self.keep_partial(f.solved.len());
                 return Ok(Err(match f.kind {
                     TrajectoryFailureKind::Unreachable { .. } => Attempt::Unreachable,
                     TrajectoryFailureKind::Jump { .. } => Attempt::Jump,
@@ -977,18 +947,18 @@ impl Ctx<'_, '_> {
             }
         };
         self.stats.waypoints += joint_path.len();
+        let holding = self.holding(grasp);
         if let PathCheck::Invalid(failure) =
-            check_joint_path(robot, scene, &joint_path, Some(attached), &self.cfg.path_check)
+            check_joint_path(&holding, scene, &joint_path, Some(attached), &self.cfg.path_check)
         {
             // Waypoints before the failing one (a segment's failure is at its end) are valid.
-            let mut prefix = joint_path;
-            prefix.truncate(failure.index);
-            self.keep_partial(grasp, prefix, &lead_transit, transit_pending);
+            self.keep_partial(failure.index);
             return Ok(Err(Attempt::Collision));
         }
         if transit_pending {
             let h = held.expect("a pending transit has a held configuration");
-            match self.search_transit(&dense[0], &h.q, q0) {
+            let hand = open_hand.expect("a pending transit has an open hand");
+            match self.search_transit(&dense[0], &hand, &h.q, q0) {
                 Some(t) => lead_transit = Some(t),
                 None => return Ok(Err(Attempt::Transit)),
             }
@@ -1003,17 +973,11 @@ impl Ctx<'_, '_> {
     }
 }
 
-/// A grasp's motion along a leading part of a dense path (see [`Ctx::split_on_path`]).
-#[derive(Debug, Clone)]
+/// How far a grasp carried the object along a dense path before it failed: the
+/// waypoints of its motion (see the module doc's path splits).
+#[derive(Debug, Clone, Copy)]
 struct Partial {
-    grasp: usize,
-    /// The configurations of the path's first waypoints, continuous; collision-checked only
-    /// when the motion failed on a collision further on.
-    joint_path: Vec<Vec<Real>>,
-    /// The transit from the held configuration, when the grasp changes and it is known.
-    lead_transit: Option<Vec<Vec<Real>>>,
-    /// The grasp changes and its straight transit collides: a transit is still to be found.
-    transit_pending: bool,
+    waypoints: usize,
 }
 
 /// How hard the last-waypoint screen of a grasp tries (see the module doc).
@@ -1045,6 +1009,22 @@ enum Attempt {
     Transit,
 }
 
+/// Which decouple proposed a rest (for the counts).
+#[derive(Debug, Clone, Copy)]
+enum Split {
+    /// Near where the farthest grasp stopped on the path.
+    OnPath,
+    /// Under a waypoint of most clearance.
+    Clearance,
+    /// An in-place rotation of Alg. 1.
+    InPlace,
+}
+
+/// True when two rests are the same place for decouple: within 5 mm and 0.05 rad.
+fn same_place(a: &Pose, b: &Pose) -> bool {
+    a.translation_distance(b) < 0.005 && a.rotation_angle(b) < 0.05
+}
+
 /// The arm at the end of a chain: its last segment's grasp and configuration.
 fn chain_end(chain: &Chain) -> Held {
     let last = chain.segments.last().expect("a chain has segments");
@@ -1070,7 +1050,15 @@ fn join(mut first: Chain, second: Chain, mid: &Pose) -> Chain {
             shift = offset - 1;
         }
         Some(transit) => {
-            first.regrasps.push(Regrasp { pose: *mid, before: offset - 1, after: offset, transit });
+            let before = first.segments.last().expect("a chain has segments");
+            let opening = crate::validate::transit_opening(before, &head);
+            first.regrasps.push(Regrasp {
+                pose: *mid,
+                before: offset - 1,
+                after: offset,
+                transit,
+                opening,
+            });
             first.segments.push(head);
         }
     }

@@ -15,6 +15,7 @@
 //! radians and seconds, in the world frame unless said otherwise.
 
 use pomnetf_geometry::distance::signed_distance;
+use pomnetf_geometry::placement::Rests;
 use pomnetf_geometry::{Object, Pose, Reachability, Real, Scene};
 use pomnetf_kinematics::{Grasp, Robot};
 use serde::{Deserialize, Serialize};
@@ -49,6 +50,7 @@ pub struct Problem<'a> {
     start: Pose,
     goal: Pose,
     reachability: Option<&'a dyn Reachability>,
+    rests: Option<&'a Rests>,
     limits: Limits,
 }
 
@@ -143,16 +145,21 @@ pub struct PlanGrasp {
 /// `before`), moves with the arm along `transit`, and grasps again (start of segment `after`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Regrasp {
-    /// The object pose p_c where the grasp changes, world frame (decouple's intermediate pose).
+    /// The object pose p_c where the grasp changes, world frame (decouple's intermediate pose):
+    /// a stable rest on a support of the scene.
     pub pose: Pose,
     /// The segment that ends here.
     pub before: usize,
     /// The segment that starts here.
     pub after: usize,
     /// The arm's motion with the hand free, from the last configuration of `before` to the
-    /// first of `after` (both included), rad; collision-checked against the scene, and the arm's
-    /// links other than the hand against the object resting at `pose`.
+    /// first of `after` (both included), rad, with the hand open to `opening`;
+    /// collision-checked against the scene and itself, and every link, the hand and its fingers
+    /// included, against the object resting at `pose`.
     pub transit: Vec<Vec<Real>>,
+    /// The hand's opening during the transit, m: the wider of the two grasps' openings.
+    #[serde(default)]
+    pub opening: Real,
 }
 
 /// How a planner call went: timings and counts, on success and on failure.
@@ -350,6 +357,7 @@ impl<'a> Problem<'a> {
             start,
             goal,
             reachability: None,
+            rests: None,
             limits: Limits::default(),
         })
     }
@@ -358,6 +366,13 @@ impl<'a> Problem<'a> {
     /// [`FailureReason::Unreachable`] for an end where it is 0.
     pub fn with_reachability(self, reachability: &'a dyn Reachability) -> Problem<'a> {
         Problem { reachability: Some(reachability), ..self }
+    }
+
+    /// The same problem with the object's stable rests computed once by the caller (regrasp
+    /// poses must be rests; without them every planner and the validator compute the object's
+    /// rests with `RestConfig::default()` for each call).
+    pub fn with_rests(self, rests: &'a Rests) -> Problem<'a> {
+        Problem { rests: Some(rests), ..self }
     }
 
     /// The same problem with other limits; refuses a time budget that is not positive.
@@ -407,6 +422,11 @@ impl<'a> Problem<'a> {
         self.reachability
     }
 
+    /// The object's stable rests, when given by [`Problem::with_rests`].
+    pub fn rests(&self) -> Option<&'a Rests> {
+        self.rests
+    }
+
     /// The limits.
     pub fn limits(&self) -> &Limits {
         &self.limits
@@ -444,6 +464,7 @@ impl std::fmt::Debug for Problem<'_> {
             .field("start", &self.start)
             .field("goal", &self.goal)
             .field("reachability", &self.reachability.is_some())
+            .field("rests", &self.rests.is_some())
             .field("limits", &self.limits)
             .finish()
     }

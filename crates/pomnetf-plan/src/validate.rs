@@ -306,6 +306,16 @@ pub enum PlanFailure {
         /// Rotation angle, rad.
         rotation: Real,
     },
+    /// A regrasp pose is not a stable rest on a support of the scene (the object would be let
+    /// go of where nothing holds it).
+    RegraspNotAtRest {
+        /// The regrasp.
+        regrasp: usize,
+        /// Its pose.
+        pose: Pose,
+        /// Why it is not a rest, in words.
+        reason: String,
+    },
     /// A regrasp's transit is invalid.
     Transit {
         /// The regrasp.
@@ -483,9 +493,17 @@ pub fn check_plan(
         max_hand_rotation = max_hand_rotation.max(rotation);
         arm_waypoints += s.joint_path.len();
     }
+    let rests = crate::rest::problem_rests(problem);
+    for (regrasp, r) in plan.regrasps.iter().enumerate() {
+        if let Err(reason) = crate::rest::check_rest(problem, rests.as_deref(), &r.pose) {
+            return Err(PlanFailure::RegraspNotAtRest { regrasp, pose: r.pose, reason });
+        }
+    }
     let mut transit_waypoints = 0;
     for (regrasp, r) in plan.regrasps.iter().enumerate() {
-        check_transit(robot, scene, object, &r.pose, &r.transit, &cfg.arm)
+        let opening = transit_opening(&plan.segments[regrasp], &plan.segments[regrasp + 1]);
+        let open_hand = robot.with_opening(opening);
+        check_transit(&open_hand, scene, object, &r.pose, &r.transit, &cfg.arm)
             .map_err(|(waypoint, failure)| PlanFailure::Transit { regrasp, waypoint, failure })?;
         transit_waypoints += r.transit.len();
     }
@@ -517,8 +535,10 @@ pub fn check_segment(
     }
     let obj_from_grasp = segment.grasp.obj_from_grasp.to_isometry();
     let attached = Attached { object, tool_from_obj: obj_from_grasp.inverse() };
+    // The fingers closed on the object: at the grasp's width.
+    let holding = robot.with_opening(segment.grasp.width);
     if let PathCheck::Invalid(f) =
-        check_joint_path(robot, scene, &segment.joint_path, Some(&attached), &cfg.arm)
+        check_joint_path(&holding, scene, &segment.joint_path, Some(&attached), &cfg.arm)
     {
         let (waypoint, failure) = arm_failure(robot, scene, &f);
         return Err(PlanFailure::Arm { segment: index, waypoint, failure });
@@ -543,6 +563,13 @@ pub fn check_segment(
         }
     }
     Ok((max_translation, max_rotation))
+}
+
+/// The hand's opening during the transit between segments `before` and `after`: the wider
+/// of the two grasps' openings (each the opening at which the sampler found the hand clear of
+/// the object), m.
+pub fn transit_opening(before: &Segment, after: &Segment) -> Real {
+    before.grasp.opening.max(after.grasp.opening)
 }
 
 /// Checks a transit: the arm with the hand free along `path` (limits, continuity, collisions
@@ -640,17 +667,16 @@ fn checked_configurations<B>(
     ControlFlow::Continue(())
 }
 
-/// The check of the arm's links other than the hand against an object resting at a pose,
-/// configuration by configuration (the attached-object check with `tool_from_obj =
-/// tool_from_base * base_from_obj`, self-collision off: only the resting object is new).
+/// The check of every link of the arm, the hand and its fingers included, against an object
+/// resting at a pose, configuration by configuration (the hand is open: the robot given is
+/// the one with its fingers at the transit's opening).
 struct RestingObject<'a> {
     robot: &'a Robot,
-    scene: &'a Scene,
+    world_from_base: Isometry3<Real>,
     object: &'a Object,
-    base_from_obj: Isometry3<Real>,
-    collision: pomnetf_kinematics::CollisionConfig,
+    world_from_obj: Isometry3<Real>,
+    margin: Real,
     frames: Vec<Isometry3<Real>>,
-    ws: CollisionWorkspace,
 }
 
 impl<'a> RestingObject<'a> {
@@ -663,24 +689,26 @@ impl<'a> RestingObject<'a> {
     ) -> RestingObject<'a> {
         RestingObject {
             robot,
-            scene,
+            world_from_base: scene.world_from_base,
             object,
-            base_from_obj: scene.world_from_base.inverse() * rest.to_isometry(),
-            collision: pomnetf_kinematics::CollisionConfig {
-                self_collision: false,
-                ..cfg.collision
-            },
+            world_from_obj: rest.to_isometry(),
+            margin: cfg.collision.margin,
             frames: vec![Isometry3::identity(); robot.n_frames()],
-            ws: CollisionWorkspace::new(robot),
         }
     }
 
     /// The first contact at `q`, if any.
     fn contact(&mut self, q: &[Real]) -> Option<Contact> {
         pomnetf_kinematics::fk_into(self.robot, q, &mut self.frames);
-        let tool_from_obj = self.frames[self.robot.tool()].inverse() * self.base_from_obj;
-        let resting = Attached { object: self.object, tool_from_obj };
-        check_q(self.robot, self.scene, q, Some(&resting), &self.collision, &mut self.ws)
+        pomnetf_kinematics::collision::object_contact(
+            self.robot,
+            &self.world_from_base,
+            &self.frames,
+            self.object,
+            &self.world_from_obj,
+            self.margin,
+        )
+        .map(|link| Contact::AttachedLink { link })
     }
 }
 

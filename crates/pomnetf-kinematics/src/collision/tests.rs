@@ -211,3 +211,43 @@ fn the_closed_form_cylinder_box_is_parrys() {
         }
     }
 }
+
+#[test]
+fn the_hand_opens_and_an_object_it_does_not_hold_is_checked_against_every_link() {
+    // The Panda's fingers: closed at 0, each at `w / 2` when the hand opens to `w`.
+    let robot = Robot::panda();
+    let q = robot.home();
+    let finger_y = |r: &Robot, name: &str| {
+        let frames = fk(r, &q);
+        let k = r.frame_index(name).unwrap();
+        (frames[r.tool()].inverse() * frames[k]).translation.vector.y
+    };
+    let open = robot.with_opening(0.06);
+    assert!((finger_y(&open, "panda_leftfinger") - 0.03).abs() < 1e-12);
+    assert!((finger_y(&open, "panda_rightfinger") + 0.03).abs() < 1e-12);
+    assert!(finger_y(&robot, "panda_leftfinger").abs() < 1e-12, "closed by default");
+    // Clamped into the joints' limits; the same model otherwise (no new self-collision pairs).
+    let wide = robot.with_opening(0.5);
+    assert!((finger_y(&wide, "panda_leftfinger") - 0.04).abs() < 1e-12);
+    assert_eq!(open.self_collision_pairs(), robot.self_collision_pairs());
+    assert_ne!(open.digest(), robot.digest());
+    // A ball of 1 cm radius at the TCP: inside the closed fingers, clear of the open ones.
+    let ball = Object::from_parts(
+        "ball",
+        PathBuf::from("test:ball"),
+        vec![(Isometry3::identity(), SharedShape::ball(0.01))],
+        None,
+    )
+    .unwrap();
+    let scene = table();
+    for (r, touches) in [(&robot, true), (&open, false)] {
+        let frames = fk(r, &q);
+        let world_from_obj = scene.world_from_base * frames[r.tool()];
+        let contact =
+            object_contact(r, &scene.world_from_base, &frames, &ball, &world_from_obj, 0.0);
+        assert_eq!(contact.is_some(), touches, "{contact:?}");
+        if let Some(link) = contact {
+            assert!(r.frames()[link].name.contains("finger"), "{}", r.frames()[link].name);
+        }
+    }
+}

@@ -1,5 +1,5 @@
-use std::f64::consts::PI;
-
+use pomnetf_geometry::math::Vector3;
+use pomnetf_geometry::placement::{RestConfig, Rests};
 use pomnetf_geometry::{ConstantSpeedField, Object, PoseMetric, Real, Scene, TimeSample};
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
 use pomnetf_kinematics::{Grasp, Robot};
@@ -117,11 +117,26 @@ fn a_detour_field_is_followed() {
     assert!(p.stats.object_translation > 2.0 * 0.25, "two legs of 0.27 m, not 0.36 m straight");
 }
 
+/// The sugar box resting on the table (support 0) on the face whose outward normal is
+/// closest to `down` (object frame), its origin at `xy` (table frame), turned by `yaw`.
+fn on_table(f: &Fixture, down: Vector3<Real>, xy: [Real; 2], yaw: Real) -> Pose {
+    let rests = Rests::new(&f.object, &RestConfig::default()).unwrap();
+    let face = (0..rests.faces().len())
+        .max_by(|&a, &b| {
+            rests.faces()[a].normal.dot(&down).total_cmp(&rests.faces()[b].normal.dot(&down))
+        })
+        .unwrap();
+    let pose = rests.pose_on(&f.scene, 0, face, xy, yaw);
+    rests.rest_of(&f.scene, &f.object, &pose).expect("a rest");
+    pose
+}
+
 #[test]
-fn a_box_turned_over_is_solved_through_decouple_with_a_regrasp() {
+fn a_box_turned_over_is_solved_through_decouple_with_a_regrasp_on_the_table() {
     let f = fixture();
-    let start = Pose::new(0.35, 0.18, 0.1, 0.0, 0.0, 0.0);
-    let goal = Pose::new(0.35, 0.18, 0.1, PI, 0.0, 0.0);
+    // Standing on its bottom, then on its top at the same place on the table (x 0.35, y 0.18).
+    let start = on_table(&f, -Vector3::z(), [-0.15, 0.18], 0.0);
+    let goal = on_table(&f, Vector3::z(), [-0.15, 0.18], 0.0);
     // No single grasp turns it over.
     let no_decouple = FieldPlannerConfig {
         omanip: OManipConfig { max_depth: 0, ..OManipConfig::default() },
@@ -134,13 +149,28 @@ fn a_box_turned_over_is_solved_through_decouple_with_a_regrasp() {
         PlanOutcome::Solved(_) => panic!("one grasp should not turn the box over"),
     }
     let outcome = plan(&f, constant(), FieldPlannerConfig::default(), start, goal);
-    let p = outcome.plan().expect("solved with decouple");
+    let p = outcome.plan().unwrap_or_else(|| panic!("solved with decouple: {outcome:?}"));
     assert!(p.stats.omanip.decouples >= 1);
     assert!(!p.regrasps.is_empty() && p.stats.regrasps == p.regrasps.len());
+    let rests = Rests::new(&f.object, &RestConfig::default()).unwrap();
     for r in &p.regrasps {
         assert_ne!(p.segments[r.before].grasp.index, p.segments[r.after].grasp.index);
-        // The object turns in place: the regrasp pose is the start's position.
-        assert!(r.pose.translation_distance(&start) < 1e-9);
+        // The object is set down on the table and taken again: a stable rest.
+        let rest = rests.rest_of(&f.scene, &f.object, &r.pose);
+        assert!(rest.is_ok(), "regrasp at {:?}: {rest:?}", r.pose);
+    }
+    // The path leaves the start by a straight lift of 3 cm and reaches the goal by a straight
+    // lowering: up to 2 cm above each end the object keeps its position and orientation (the
+    // smoothed motion may round the corner at the lifted pose).
+    assert_eq!((p.object_path[0], *p.object_path.last().unwrap()), (start, goal));
+    for (path, end) in
+        [(p.object_path.clone(), start), (p.object_path.iter().rev().copied().collect(), goal)]
+    {
+        let lift = path.iter().take_while(|q| q.z - end.z < 0.02).count();
+        assert!(lift >= 2 && lift < path.len(), "{lift}: {:?}", &path[..5]);
+        for q in &path[..=lift] {
+            assert!(q.x == end.x && q.y == end.y && q.rotation_angle(&end) < 1e-12, "{q:?}");
+        }
     }
 }
 
@@ -265,12 +295,12 @@ fn a_smoothed_segment_the_validation_rejects_goes_back_to_its_ik_waypoints() {
 
 #[test]
 fn deeper_decouple_levels_are_tried_only_after_the_shallower_ones() {
-    // The sugar box over the block, turning (a query of bench-check's omanip_plan workload):
-    // no grasp carries it along the flow's path, one level of decouple does, and a
-    // depth-first search down the first split goes deeper.
+    // The sugar box from standing on the table to standing on its top, turned, beside the block:
+    // no grasp carries it along the flow's path, one level of decouple does, and a depth-first
+    // search down the first split goes deeper.
     let f = fixture();
-    let start = Pose::new(0.336269, 0.235942, 0.368488, 1.291005, -0.716625, 0.352252);
-    let goal = Pose::new(0.646374, -0.180015, 0.446581, -2.072267, -0.317686, 2.558455);
+    let start = on_table(&f, -Vector3::z(), [-0.17, 0.2], 0.3);
+    let goal = on_table(&f, Vector3::z(), [0.17, 0.2], 1.4);
     let problem = Problem::new(&f.scene, &f.object, &f.robot, &f.grasps, start, goal).unwrap();
     let field = ConstantSpeedField { metric: PoseMetric { rot_weight: 0.1 }, speed: 1.0 };
     let run = |max_depth: usize| {

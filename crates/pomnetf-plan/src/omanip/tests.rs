@@ -100,7 +100,13 @@ fn join_merges_a_continued_grasp_and_records_a_regrasp_otherwise() {
     assert_eq!(joined.segments[0].joint_path, vec![vec![0.0], vec![0.1], vec![0.2]]);
     assert!(joined.regrasps.is_empty());
     // Another grasp, then a regrasp inside the second half: indices shift past the first.
-    let inner = Regrasp { pose: p(0.2), before: 0, after: 1, transit: vec![vec![0.2], vec![0.3]] };
+    let inner = Regrasp {
+        pose: p(0.2),
+        before: 0,
+        after: 1,
+        transit: vec![vec![0.2], vec![0.3]],
+        opening: 0.06,
+    };
     let second = Chain {
         segments: vec![
             segment(1, &[p(0.1), p(0.2)], &[0.5, 0.2]),
@@ -115,6 +121,7 @@ fn join_merges_a_continued_grasp_and_records_a_regrasp_otherwise() {
     assert_eq!(pairs, [(0, 1), (1, 2)]);
     assert_eq!(joined.regrasps[0].pose, p(0.1));
     assert_eq!(joined.regrasps[0].transit, vec![vec![0.1], vec![0.5]]);
+    assert_eq!(joined.regrasps[0].opening, 0.06, "the wider of the two grasps' openings");
 }
 
 #[test]
@@ -244,77 +251,74 @@ fn grasps_with_the_hand_in_the_table_are_refused_before_ik_and_screening_loses_n
 }
 
 #[test]
-fn a_split_on_the_path_regrasps_where_the_farthest_grasp_stopped() {
+fn every_decouple_sets_the_object_down_on_a_stable_rest() {
     use crate::plan::Plan;
     use crate::validate::{PlanValidationConfig, check_plan};
+    use pomnetf_geometry::math::Vector3;
+    use pomnetf_geometry::placement::{RestConfig, Rests};
     use pomnetf_geometry::{Object, Scene};
     use pomnetf_kinematics::Robot;
     use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
 
-    // The cracker box carried straight across the cabinet's lower floor, turning over: no one
-    // grasp carries it all the way, and no in-place rotation at either end helps.
-    let scene = Scene::builtin("cabinet").unwrap();
-    let object = Object::builtin("003_cracker_box").unwrap();
+    // The sugar box from standing on the table's left to lying on its narrow side on the
+    // right, turned, along the straight path a baseline would give (beside the block).
+    let scene = Scene::builtin("tabletop").unwrap();
+    let object = Object::builtin("004_sugar_box").unwrap();
     let robot = Robot::panda();
     let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
-    let start = Pose::new(0.549, -0.3335, 0.5599, 0.6851, 1.0078, 1.3586);
-    let goal = Pose::new(0.3537, -0.2266, 0.3239, -2.2798, 0.8297, -2.6294);
-    let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal).unwrap();
-    let path = [start, goal];
+    let rests = Rests::new(&object, &RestConfig::default()).unwrap();
+    let face_down = |down: Vector3<Real>| {
+        (0..rests.faces().len())
+            .max_by(|&a, &b| {
+                rests.faces()[a].normal.dot(&down).total_cmp(&rests.faces()[b].normal.dot(&down))
+            })
+            .unwrap()
+    };
+    let start = rests.pose_on(&scene, 0, face_down(-Vector3::z()), [-0.17, 0.2], 0.3);
+    let goal = rests.pose_on(&scene, 0, face_down(Vector3::y()), [0.17, 0.2], 1.4);
+    for end in [&start, &goal] {
+        rests.rest_of(&scene, &object, end).expect("the ends rest on the table");
+    }
+    let problem =
+        Problem::new(&scene, &object, &robot, &grasps, start, goal).unwrap().with_rests(&rests);
+    let path =
+        crate::rest::via_lifts(&problem, Some(&rests), 0.03, &start, &goal, &mut straight_path)
+            .unwrap();
     let run = |cfg: &OManipConfig| {
         let deadline = Instant::now() + std::time::Duration::from_secs(30);
         omanip(&problem, &path, &mut straight_path, cfg, deadline).unwrap()
     };
-    // Straight transits only (a searched one lets an in-place rotation do it too), no
-    // clearance splits, two decouple levels: the path split alone.
-    let straight = crate::TransitConfig { search: false, ..Default::default() };
-    let on = OManipConfig {
-        transit: straight,
-        clearance_splits: 0,
-        max_depth: 2,
-        ..OManipConfig::default()
-    };
-    let off = OManipConfig { split_on_path: false, ..on.clone() };
-    let outcome = run(&off);
-    assert!(
-        matches!(&outcome, OManipOutcome::Failed(f) if f.stats.path_splits == 0),
-        "{outcome:?}"
-    );
-    let outcome = run(&on);
-    let OManipOutcome::Solved(solution) = outcome else { panic!("{outcome:?}") };
-    assert!(solution.stats.path_splits >= 1 && !solution.regrasps.is_empty(), "{solution:?}");
-    // Every regrasp pose is on the straight object path: the split keeps the path.
-    let metric = PoseMetric::default();
-    let on_path = |p: &Pose| {
-        (0..=1000).any(|k| metric.distance(&start.interpolate(&goal, k as Real / 1000.0), p) < 2e-3)
-    };
-    assert!(solution.regrasps.iter().all(|r| on_path(&r.pose)));
-    // The independent validator accepts the whole plan: segments, transits, the object path.
-    let plan = Plan::new("test", &problem, solution.segments, solution.regrasps);
-    let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
-    assert!(checked.is_ok(), "{checked:?}");
-    // Without path splits: splits at the waypoints of most clearance solve it as well, each
-    // regrasp on the path, away from its ends.
-    let clear = OManipConfig { clearance_splits: 2, ..off.clone() };
-    let outcome = run(&clear);
-    let OManipOutcome::Solved(solution) = outcome else { panic!("{outcome:?}") };
-    assert!(solution.stats.clearance_splits >= 1 && solution.stats.path_splits == 0);
-    assert!(!solution.regrasps.is_empty() && solution.regrasps.iter().all(|r| on_path(&r.pose)));
-    let plan = Plan::new("test", &problem, solution.segments, solution.regrasps);
-    let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
-    assert!(checked.is_ok(), "{checked:?}");
-    // Without either split the in-place rotations solve it too once their regrasp transits are
-    // searched where the straight one collides; that plan passes the validator as well.
-    let deadline = Instant::now() + std::time::Duration::from_secs(30);
-    let cfg = OManipConfig { split_on_path: false, clearance_splits: 0, ..OManipConfig::default() };
-    let outcome = omanip(&problem, &[start, goal], &mut straight_path, &cfg, deadline).unwrap();
-    let OManipOutcome::Solved(solution) = outcome else { panic!("{outcome:?}") };
-    let stats = solution.stats;
-    assert!(stats.found_transits >= 1 && stats.found_transits <= stats.searched_transits);
-    assert!(stats.searched_transits <= cfg.transit.max_searches, "{stats:?}");
-    let plan = Plan::new("test", &problem, solution.segments, solution.regrasps);
-    let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
-    assert!(checked.is_ok(), "{checked:?}");
+    let mut solved = 0;
+    for (name, cfg) in [
+        ("default", OManipConfig::default()),
+        (
+            "path splits only",
+            OManipConfig { clearance_splits: 0, decouple_candidates: 1, ..OManipConfig::default() },
+        ),
+        (
+            "in-place only",
+            OManipConfig { split_on_path: false, clearance_splits: 0, ..OManipConfig::default() },
+        ),
+    ] {
+        let outcome = run(&cfg);
+        eprintln!(
+            "{name}: {:?}",
+            match &outcome {
+                OManipOutcome::Solved(s) => (true, s.stats, s.regrasps.len()),
+                OManipOutcome::Failed(f) => (false, f.stats, 0),
+            }
+        );
+        let OManipOutcome::Solved(solution) = outcome else { continue };
+        solved += 1;
+        for r in &solution.regrasps {
+            let rest = rests.rest_of(&scene, &object, &r.pose);
+            assert!(rest.is_ok(), "{name}: regrasp at {:?}: {rest:?}", r.pose);
+        }
+        let plan = Plan::new("test", &problem, solution.segments, solution.regrasps);
+        let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
+        assert!(checked.is_ok(), "{name}: {checked:?}");
+    }
+    assert!(solved >= 1);
 }
 
 #[test]

@@ -214,8 +214,16 @@ mod plans {
             before: 0,
             after: 1,
             transit: vec![q.clone(), q],
+            opening: p.segments[0].grasp.opening,
         });
-        check(&problem, &p).unwrap();
+        // Structurally sound, but the object would be let go of in mid-air there: refused
+        // (the OManip tests plan regrasps that set the object down on the table).
+        match check(&problem, &p) {
+            Err(PlanFailure::RegraspNotAtRest { regrasp: 0, reason, .. }) => {
+                assert!(!reason.is_empty());
+            }
+            other => panic!("expected a regrasp in the air refused, got {other:?}"),
+        }
         p.regrasps[0].pose.z += 0.01;
         assert_eq!(check(&problem, &p), Err(PlanFailure::RegraspMismatch { regrasp: 0 }));
     }
@@ -238,6 +246,23 @@ mod plans {
         match check_transit(&f.robot, &f.scene, &f.object, &on_link, &path, &cfg) {
             Err((0, ArmFailure::Collision { contact: ContactRecord::ObjectLink { .. }, .. })) => {}
             other => panic!("expected the object against a link, got {other:?}"),
+        }
+        // The hand itself is checked too: a ball left between the open fingers is clear, one in
+        // the palm is not (the hand was not checked against the resting object before).
+        let open = f.robot.with_opening(0.08);
+        let ball = Object::builtin("058_golf_ball").unwrap();
+        let palm = frames[f.robot.frame_index("panda_hand").unwrap()]
+            * pomnetf_geometry::math::Isometry3::translation(0.0, 0.0, 0.06);
+        let in_palm = Pose::from_isometry(&(f.scene.world_from_base * palm));
+        let between_fingers =
+            Pose::from_isometry(&(f.scene.world_from_base * frames[f.robot.tool()]));
+        check_transit(&open, &f.scene, &ball, &between_fingers, &path, &cfg)
+            .expect("a small ball between the open fingers touches nothing");
+        match check_transit(&open, &f.scene, &ball, &in_palm, &path, &cfg) {
+            Err((0, ArmFailure::Collision { contact: ContactRecord::ObjectLink { link }, .. })) => {
+                assert!(link.starts_with("panda_hand") || link.contains("finger"), "{link}");
+            }
+            other => panic!("expected the object against the hand, got {other:?}"),
         }
     }
 }
