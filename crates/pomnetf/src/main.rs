@@ -24,11 +24,13 @@ mod field_render;
 mod grasp_cmd;
 mod grasp_render;
 mod kin_cmd;
+mod object_cmd;
 mod plan_cmd;
 mod plan_render;
 mod plots;
 mod render;
 mod report;
+mod rest_cmd;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -142,6 +144,13 @@ enum Command {
     /// Plans one query with a trained field: object path (Eq. 13), OManip with regrasps (Alg. 1),
     /// RMP smoothing and validation; the plan JSON to --out, a summary on stdout.
     Plan(plan_cmd::PlanArgs),
+    /// Seeded stable rests of an object on the scene's supports: poses, supports, faces.
+    Placements(rest_cmd::PlacementsArgs),
+    /// Object geometry.
+    Object {
+        #[command(subcommand)]
+        command: object_cmd::ObjectCommand,
+    },
 }
 
 /// How a mesh file becomes collision geometry.
@@ -202,17 +211,24 @@ enum RenderCommand {
     /// Three orthographic views of a plan: the object's path and outlines, the regrasp poses,
     /// the arm at a few configurations, in its scene.
     Plan(plan_render::RenderPlanArgs),
-    /// Three orthographic views of a scene, with an object drawn at the given poses.
+    /// Three orthographic views of a scene, with an object drawn at the given poses or at
+    /// sampled stable rests.
     Scene {
         /// A built-in scene or a scene TOML file.
         #[arg(long)]
         scene: String,
         /// A built-in object name or an .obj/.stl mesh file.
-        #[arg(long, requires = "poses")]
+        #[arg(long, requires = "drawn")]
         object: Option<String>,
         /// A JSON file holding a list of [x, y, z, roll, pitch, yaw].
-        #[arg(long, requires = "object")]
+        #[arg(long, requires = "object", group = "drawn")]
         poses: Option<PathBuf>,
+        /// Draws this many seeded stable rests of the object (see `pomnetf placements`).
+        #[arg(long, requires = "object", group = "drawn")]
+        placements: Option<usize>,
+        /// Seed of the rests drawn with --placements.
+        #[arg(long, default_value_t = 0, requires = "placements")]
+        seed: u64,
         /// The picture: .png or .svg.
         #[arg(long)]
         out: PathBuf,
@@ -337,15 +353,21 @@ fn run(command: Command) -> anyhow::Result<Value> {
         Command::Scene { command: SceneCommand::Show { scene } } => {
             Ok(report::scene_json(&load_scene(&scene)?))
         }
+        Command::Placements(args) => rest_cmd::run_placements(&args),
+        Command::Object { command } => object_cmd::run(&command),
         Command::Render {
-            command: RenderCommand::Scene { scene, object, poses, out, collision },
+            command: RenderCommand::Scene { scene, object, poses, placements, seed, out, collision },
         } => {
             let scene = load_scene(&scene)?;
             let placed_object = object.as_deref().map(|o| load_object(o, collision)).transpose()?;
-            let pose_list = poses.as_deref().map(read_poses).transpose()?.unwrap_or_default();
+            let pose_list = match (&placed_object, placements) {
+                (Some(object), Some(n)) => rest_cmd::sampled_poses(&scene, object, n, seed)?,
+                _ => poses.as_deref().map(read_poses).transpose()?.unwrap_or_default(),
+            };
+            let path = placements.is_none();
             let placed: Vec<render::Placed<'_>> = placed_object
                 .iter()
-                .map(|object| render::Placed { object, poses: &pose_list })
+                .map(|object| render::Placed { object, poses: &pose_list, path })
                 .collect();
             render::render_scene(&scene, &placed, &out)?;
             Ok(

@@ -29,8 +29,11 @@ use pomnetf_geometry::{Object, Pose, Scene};
 pub(crate) struct Placed<'a> {
     /// The object.
     pub(crate) object: &'a Object,
-    /// Where to draw it; with several poses the origins are joined by a line (a path).
+    /// Where to draw it.
     pub(crate) poses: &'a [Pose],
+    /// Whether the poses are a path: their origins joined by a line (else separate poses, such
+    /// as stable rests).
+    pub(crate) path: bool,
 }
 
 /// Picture size in pixels.
@@ -264,6 +267,8 @@ struct Picture<'a> {
     scene: &'a Scene,
     /// The placed objects, each with its finite poses only.
     objects: Vec<(&'a Object, Vec<Pose>)>,
+    /// Per object: are its poses a path?
+    paths: Vec<bool>,
     /// Convex pieces of the obstacles, then of the objects at each pose.
     pieces: Vec<Piece>,
     /// The world box the views must show.
@@ -279,7 +284,8 @@ impl<'a> Picture<'a> {
             .collect();
         let (lo, hi) = scene_box(scene)?;
         let pieces = collect_pieces(scene, &objects);
-        Ok(Picture { scene, objects, pieces, lo, hi })
+        let paths = placed.iter().map(|p| p.path).collect();
+        Ok(Picture { scene, objects, paths, pieces, lo, hi })
     }
 
     fn draw_view<DB: DrawingBackend>(
@@ -317,14 +323,16 @@ impl<'a> Picture<'a> {
             let color = darker(object_color(index));
             let origins: Vec<P2> =
                 poses.iter().map(|p| view.project(&Point3::from(p.position()))).collect();
-            if origins.len() > 1 {
+            if origins.len() > 1 && self.paths[index] {
                 let style = color.stroke_width(2);
                 outline_clipped(area, &origins, &rect, style, Outline::Open)?;
             }
             for &p in origins.iter().filter(|&&p| rect.contains(p)) {
                 area.draw(&Circle::new(p, 3, color.filled()))?;
             }
-            if let [first, .., last] = origins[..] {
+            if let [first, .., last] = origins[..]
+                && self.paths[index]
+            {
                 // "start" above right of the first origin, "end" below right of the last.
                 let style = TextStyle::from((FONT, 13).into_font()).color(&color);
                 for (p, text, offset) in [(first, "start", (6, -17)), (last, "end", (6, 3))] {
@@ -357,8 +365,9 @@ impl<'a> Picture<'a> {
         // Rows that fit above the scale note at the bottom.
         let first_y = PANEL_TITLE_H as i32 + MARGIN as i32 + ROW / 2;
         let max_rows = ((h as i32 - 2 * ROW - first_y) / ROW).max(0) as usize;
-        let extra_rows = usize::from(self.objects.iter().any(|(_, poses)| poses.len() > 1))
-            + usize::from(!self.objects.is_empty());
+        let any_path =
+            self.objects.iter().zip(&self.paths).any(|((_, poses), &path)| path && poses.len() > 1);
+        let extra_rows = usize::from(any_path) + usize::from(!self.objects.is_empty());
         let object_rows = max_rows.saturating_sub(rows.len() + extra_rows);
         for (index, (object, poses)) in self.objects.iter().enumerate() {
             if index + 1 == object_rows && self.objects.len() > object_rows {
@@ -372,7 +381,7 @@ impl<'a> Picture<'a> {
             let label = format!("{}, {poses}", shorten(&object.name, 20));
             rows.push((Swatch::Fill(object_color(index)), label));
         }
-        if self.objects.iter().any(|(_, poses)| poses.len() > 1) {
+        if any_path {
             let swatch = Swatch::Line(darker(object_color(0)));
             rows.push((swatch, "path of the origin".to_string()));
         }
@@ -987,7 +996,7 @@ mod tests {
         let objects = pomnetf_geometry::object::builtin_objects(None).unwrap();
         let poses =
             [Pose::new(0.5, 0.3, 0.5, 0.0, 0.0, 0.0), Pose::new(0.5, -0.3, 0.1, 0.3, 0.2, 1.0)];
-        let placed = [Placed { object: &objects[0], poses: &poses }];
+        let placed = [Placed { object: &objects[0], poses: &poses, path: true }];
         let dir = tempfile::tempdir().unwrap();
         for (name, magic) in [("scene.png", &b"\x89PNG"[..]), ("scene.svg", &b"<svg"[..])] {
             let out = dir.path().join(name);

@@ -7,6 +7,7 @@ use serde_json::Value;
 
 mod grasps;
 mod kinematics;
+mod placements;
 mod plan;
 mod plan_render;
 
