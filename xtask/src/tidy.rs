@@ -7,10 +7,14 @@ use crate::project_root;
 /// Internal dependencies each crate may have (SPEC.md §1, STYLE.md §2).
 const ALLOWED: &[(&str, &[&str])] = &[
     ("pomnetf-geometry", &[]),
+    ("pomnetf-oracle", &["pomnetf-geometry"]),
     ("pomnetf-kinematics", &["pomnetf-geometry"]),
     ("pomnetf-field", &["pomnetf-geometry"]),
-    ("pomnetf-plan", &["pomnetf-geometry", "pomnetf-kinematics"]),
-    ("pomnetf-baselines", &["pomnetf-geometry", "pomnetf-kinematics", "pomnetf-plan"]),
+    ("pomnetf-plan", &["pomnetf-geometry", "pomnetf-kinematics", "pomnetf-oracle"]),
+    (
+        "pomnetf-baselines",
+        &["pomnetf-geometry", "pomnetf-kinematics", "pomnetf-plan", "pomnetf-oracle"],
+    ),
     (
         "pomnetf-bench",
         &[
@@ -19,6 +23,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "pomnetf-field",
             "pomnetf-plan",
             "pomnetf-baselines",
+            "pomnetf-oracle",
         ],
     ),
     (
@@ -30,10 +35,15 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "pomnetf-plan",
             "pomnetf-baselines",
             "pomnetf-bench",
+            "pomnetf-oracle",
         ],
     ),
     ("xtask", &[]),
 ];
+
+/// Crates for tests: under `[dev-dependencies]` only, but in the crates listed with them
+/// (pomnetf-bench checks a run's stored plans with the oracle).
+const TEST_ONLY: &[(&str, &[&str])] = &[("pomnetf-oracle", &["pomnetf-bench"])];
 
 /// Crates that must never see candle (the planner stack builds without the network).
 const NO_CANDLE: &[&str] =
@@ -96,6 +106,13 @@ fn dependency_edges_follow_the_architecture() {
                 }
                 if dep.starts_with("candle") {
                     assert!(!NO_CANDLE.contains(&name.as_str()), "{name} may not depend on candle");
+                }
+                if let Some((_, users)) = TEST_ONLY.iter().find(|(crate_name, _)| crate_name == dep)
+                {
+                    assert!(
+                        section == "dev-dependencies" || users.contains(&name.as_str()),
+                        "{name}: {dep} is for tests (a dev-dependency)"
+                    );
                 }
             }
         }
