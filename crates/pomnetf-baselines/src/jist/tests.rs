@@ -5,6 +5,14 @@ use pomnetf_plan::{PlanValidationConfig, ValidationConfig, check_plan};
 
 use super::*;
 
+/// The independent oracle (its own FK, shapes and all-pairs tests) on a solved plan.
+#[track_caller]
+fn oracle(what: &str, scene: &Scene, object: &Object, plan: &pomnetf_plan::Plan) {
+    let json = serde_json::to_string(plan).unwrap();
+    let cfg = pomnetf_oracle::OracleConfig::default();
+    pomnetf_oracle::panda::check_solved(what, &json, scene, object, &cfg);
+}
+
 #[test]
 fn a_tree_carries_the_box_around_the_block_and_the_plan_validates() {
     let scene = Scene::builtin("tabletop").unwrap();
@@ -28,6 +36,7 @@ fn a_tree_carries_the_box_around_the_block_and_the_plan_validates() {
     };
     dense.arm.resolution = 0.0025;
     check_plan(&problem, plan, &dense).expect("a denser validation passes");
+    oracle("jist around the block", &scene, &object, plan);
     assert_eq!((plan.segments.len(), plan.regrasps.len()), (1, 0));
     assert_eq!(plan.planner, "jist");
     // The same seed, the same plan.
@@ -62,6 +71,7 @@ fn the_cube_goes_around_the_u_tunnels_divider_within_the_time_limit() {
     // Solved means within the limit: past it the planner stops with a time-limit failure.
     let plan = outcome.plan().unwrap_or_else(|| panic!("{:?}", outcome.stats()));
     check_plan(&problem, plan, &PlanValidationConfig::default()).expect("the plan validates");
+    oracle("jist around the divider", &scene, &object, plan);
     let nearest = plan.object_path.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
     assert!(nearest < divider_box.mins.x, "around the divider's end: {nearest}");
     // The same seed, the same plan.

@@ -56,6 +56,12 @@ fn check_solved(f: &Fixture, planner: &dyn Planner, start: Pose, goal: Pose) -> 
     assert_eq!(plan.planner, planner.name());
     let checked = check_plan(&problem, plan, &dense());
     assert!(checked.is_ok(), "{}: {checked:?}", planner.name());
+    let json = serde_json::to_string(plan).unwrap();
+    let what = format!("{} {start:?} to {goal:?}", planner.name());
+    // FIXME(hand): smoothed plans (RRT-Connect's holds the box 2.4 mm off its stated pose), the
+    // validator's hand bounds (`with_validator_hand_bounds`).
+    let cfg = pomnetf_oracle::panda::with_validator_hand_bounds(Default::default());
+    pomnetf_oracle::panda::check_solved(&what, &json, &f.scene, &f.object, &cfg);
     assert!(plan.stats.validation.is_some() && plan.stats.timings.total_s > 0.0);
     outcome
 }

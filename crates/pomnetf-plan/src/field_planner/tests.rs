@@ -9,6 +9,7 @@ use crate::check_plan;
 use crate::omanip::OManipConfig;
 use crate::plan::Limits;
 use crate::validate::{PlanValidationConfig, ValidationConfig};
+use pomnetf_oracle::OracleConfig;
 
 struct Fixture {
     scene: Scene,
@@ -55,8 +56,18 @@ fn plan<F: TimeField>(
     let outcome = planner.plan(&problem).unwrap();
     if let PlanOutcome::Solved(p) = &outcome {
         check_plan(&problem, p, &dense()).expect("a solved plan passes a denser validation");
+        // FIXME(hand): smoothed plans, the validator's hand bounds (`with_validator_hand_bounds`).
+        let cfg = pomnetf_oracle::panda::with_validator_hand_bounds(OracleConfig::default());
+        oracle(&format!("{start:?} to {goal:?}"), f, p, &cfg);
     }
     outcome
+}
+
+/// The independent oracle (its own FK, shapes and all-pairs tests) on a solved plan.
+#[track_caller]
+fn oracle(what: &str, f: &Fixture, plan: &crate::Plan, cfg: &OracleConfig) {
+    let json = serde_json::to_string(plan).unwrap();
+    pomnetf_oracle::panda::check_solved(what, &json, &f.scene, &f.object, cfg);
 }
 
 #[test]
@@ -287,6 +298,7 @@ fn a_smoothed_segment_the_validation_rejects_goes_back_to_its_ik_waypoints() {
     assert_eq!((s.smoothed, s.fallbacks), (0, p.segments.len()), "{s:?}");
     assert!(p.segments.iter().all(|seg| !seg.smoothed));
     check_plan(&problem, p, &cfg.validation).expect("the reported plan is the validated one");
+    oracle("the detour with its IK waypoints", &f, p, &OracleConfig::default());
     // The same smoothing checked segment by segment (`smooth`) rejects it too.
     let mut segments = p.segments.clone();
     let alone = crate::omanip::smooth(&problem, &mut segments, &cfg.rmp, &cfg.validation);
@@ -313,6 +325,9 @@ fn deeper_decouple_levels_are_tried_only_after_the_shallower_ones() {
     };
     let shallow = run(1);
     assert!(!shallow.regrasps.is_empty(), "a decouple is needed: {:?}", shallow.stats.omanip);
+    // FIXME(hand): a smoothed plan, the validator's hand bounds (`with_validator_hand_bounds`).
+    let cfg = pomnetf_oracle::panda::with_validator_hand_bounds(OracleConfig::default());
+    oracle("the block query at depth 1", &f, &shallow, &cfg);
     let deep = run(3);
     // The deeper limit finds the shallow plan: the same motion, no level beyond the first.
     let counts = |p: &crate::Plan| (p.segments.len(), p.regrasps.len());

@@ -317,6 +317,10 @@ fn every_decouple_sets_the_object_down_on_a_stable_rest() {
         let plan = Plan::new("test", &problem, solution.segments, solution.regrasps);
         let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
         assert!(checked.is_ok(), "{name}: {checked:?}");
+        // The independent oracle, its own rest rule included.
+        let json = serde_json::to_string(&plan).unwrap();
+        let cfg = pomnetf_oracle::OracleConfig::default();
+        pomnetf_oracle::panda::check_solved(name, &json, &scene, &object, &cfg);
     }
     assert!(solved >= 1);
 }

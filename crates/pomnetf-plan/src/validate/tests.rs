@@ -111,11 +111,22 @@ mod plans {
         check_plan(problem, plan, &PlanValidationConfig::default())
     }
 
+    /// The independent oracle's violations of `plan` with our Panda.
+    fn oracle(f: &Fixture, plan: &Plan) -> Vec<pomnetf_oracle::Violation> {
+        let json = serde_json::to_string(plan).unwrap();
+        let robot = pomnetf_oracle::panda::ours();
+        let cfg = pomnetf_oracle::OracleConfig::default();
+        pomnetf_oracle::check_plan(&json, &robot, &f.scene, &f.object, &cfg)
+    }
+
     #[test]
     fn a_valid_plan_passes_and_is_measured() {
         let f = fixture();
         let (problem, plan) = valid_plan(&f);
         let stats = check(&problem, &plan).unwrap();
+        let json = serde_json::to_string(&plan).unwrap();
+        let cfg = pomnetf_oracle::OracleConfig::default();
+        pomnetf_oracle::panda::check_solved("the valid plan", &json, &f.scene, &f.object, &cfg);
         assert_eq!(stats.arm_waypoints, plan.segments[0].joint_path.len());
         assert!(stats.max_hand_translation <= 0.001 + 1e-9, "IK's tolerance");
         assert!((stats.object.translation_length - 0.3).abs() < 1e-9);
@@ -127,6 +138,8 @@ mod plans {
         let (problem, mut plan) = valid_plan(&f);
         let k = plan.segments[0].joint_path.len() / 2;
         plan.segments[0].joint_path[k][3] += 0.8;
+        let found = oracle(&f, &plan);
+        assert!(found.iter().any(|v| v.what.contains("the hand holds the object")), "{found:?}");
         match check(&problem, &plan) {
             Err(PlanFailure::Arm {
                 segment: 0,
@@ -146,6 +159,8 @@ mod plans {
         let missed = Pose { x: GOAL.x - 0.01, ..GOAL };
         *plan.segments[0].object_path.last_mut().unwrap() = missed;
         *plan.object_path.last_mut().unwrap() = missed;
+        let found = oracle(&f, &plan);
+        assert!(found.iter().any(|v| v.what.contains("from the goal")), "{found:?}");
         match check(&problem, &plan) {
             Err(PlanFailure::ObjectPath {
                 failure: ObjectPathFailure::Endpoint { goal: true, translation, .. },
@@ -172,6 +187,8 @@ mod plans {
         let k = plan.segments[0].object_path.len() / 2;
         plan.segments[0].object_path[k].y += 0.008;
         plan.object_path[k].y += 0.008;
+        let found = oracle(&f, &plan);
+        assert!(found.iter().any(|v| v.what.contains("the hand holds the object")), "{found:?}");
         match check(&problem, &plan) {
             Err(PlanFailure::HandOffPath { segment: 0, waypoint, translation, .. }) => {
                 assert_eq!(waypoint, k);

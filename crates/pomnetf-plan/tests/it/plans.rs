@@ -79,6 +79,13 @@ fn no_solved_plan_fails_validation() {
                 regrasps.set(regrasps.get() + plan.regrasps.len());
                 let checked = check_plan(&problem, &plan, &dense());
                 prop_assert!(checked.is_ok(), "{start:?} to {goal:?}: {checked:?}");
+                let json = serde_json::to_string(&plan).unwrap();
+                // FIXME(hand): smoothed plans, the validator's hand bounds
+                // (`with_validator_hand_bounds`).
+                let cfg = pomnetf_oracle::OracleConfig::default();
+                let cfg = pomnetf_oracle::panda::with_validator_hand_bounds(cfg);
+                let what = format!("{start:?} to {goal:?}");
+                pomnetf_oracle::panda::check_solved(&what, &json, &scene, &object, &cfg);
             }
             Ok(())
         })
