@@ -2,18 +2,20 @@
 //! length of RRT-Connect and JIST over seeded queries (Table I's baseline rows).
 //!
 //! `cargo run --release -p pomnetf-bench --example baselines_table -- [queries] [time limit s]`
-//! (defaults: 50 queries per scene, 10 s). The queries are `cases::random_queries` with seed 1,
-//! the sugar box, every pose valid (reachability not filtered), starts and goals at least
-//! 0.2 m apart; grasps by `sample_grasps_seeded` with seed 0.
+//! (defaults: 50 queries per scene, 10 s). The queries are `cases::random_queries_where` with
+//! seed 1, the sugar box, starts and goals stable rests at least 0.2 m apart that the arm holds
+//! (`pomnetf_plan::hold_at`; reachability not filtered otherwise); grasps by
+//! `sample_grasps_seeded` with seed 0. The failures are counted by kind.
 
 use std::time::Instant;
 
 use pomnetf_baselines::{Jist, JistConfig, RrtConnect, RrtConnectConfig};
-use pomnetf_bench::cases::random_queries;
+use pomnetf_bench::cases::random_queries_where;
 use pomnetf_geometry::{AlwaysReachable, Object, Real, Scene};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
-use pomnetf_plan::{Limits, Planner, Problem};
+use pomnetf_plan::{HoldConfig, Limits, PlanOutcome, Planner, Problem, hold_at};
+use rand::SeedableRng;
 
 fn main() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
@@ -33,17 +35,30 @@ fn main() -> anyhow::Result<()> {
     );
     for scene_name in pomnetf_geometry::scene::BUILTIN_SCENES {
         let scene = Scene::builtin(scene_name)?;
-        let queries = random_queries(&scene, &objects, &AlwaysReachable, n, 1, 0.2);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let hold = HoldConfig::default();
+        let mut held = |k: usize, p: &pomnetf_geometry::Pose| {
+            hold_at(&scene, &objects[k], &robot, &grasps, p, &hold, &mut rng).is_some()
+        };
+        let queries =
+            random_queries_where(&scene, &objects, &AlwaysReachable, n, 1, 0.2, &mut held);
         for planner in &planners {
             let wall = Instant::now();
             let (mut times, mut lengths) = (Vec::new(), Vec::new());
+            let mut failures = std::collections::BTreeMap::<String, usize>::new();
             for q in &queries {
                 let problem = Problem::new(&scene, &objects[0], &robot, &grasps, q.start, q.goal)?
                     .with_limits(Limits { time_s })?;
                 let outcome = planner.plan(&problem)?;
-                if let Some(plan) = outcome.plan() {
-                    times.push(plan.stats.timings.total_s);
-                    lengths.push(plan.stats.object_translation);
+                match &outcome {
+                    PlanOutcome::Solved(plan) => {
+                        times.push(plan.stats.timings.total_s);
+                        lengths.push(plan.stats.object_translation);
+                    }
+                    PlanOutcome::Failed(f) => {
+                        let kind = serde_json::to_value(&f.reason)?["kind"].to_string();
+                        *failures.entry(kind).or_default() += 1;
+                    }
                 }
             }
             let sr = 100.0 * times.len() as Real / queries.len().max(1) as Real;
@@ -58,6 +73,7 @@ fn main() -> anyhow::Result<()> {
                 median(&mut lengths),
                 wall.elapsed().as_secs_f64()
             );
+            println!("  failures: {failures:?}");
         }
     }
     Ok(())

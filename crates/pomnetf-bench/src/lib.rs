@@ -1,7 +1,7 @@
 //! `pomnetf-bench`: the experiments behind the paper's tables.
 //!
-//! - [`cases::random_queries`]: seeded planning queries (valid, separated start and goal
-//!   poses), the same for every planner.
+//! - [`cases::random_queries`]: seeded planning queries (start and goal stable rests on the
+//!   scene's supports, separated), the same for every planner.
 //! - [`fixture::trained_field`]: a field trained once into a folder and reused while its inputs
 //!   are unchanged (datasets and checkpoints are cached artefacts).
 //!
@@ -11,6 +11,8 @@
 //!   fields, every method on the same cases and the same validator) to one JSON record, which
 //!   the `pomnetf-bench` program writes and `cargo xtask reproduce-table1` renders
 //!   (SPEC.md §8).
+//! - [`check_plans::check_dir`]: a run's stored plans through the independent oracle
+//!   (`pomnetf_oracle`), with our Panda and the real one's meshes.
 //! - [`hotpaths::measure`]: the hot paths timed as ratios to a calibration loop in the same
 //!   run, which `cargo xtask bench-check` compares with the committed baseline.
 //!
@@ -19,6 +21,7 @@
 
 pub mod baselines;
 pub mod cases;
+pub mod check_plans;
 pub mod fixture;
 pub mod hotpaths;
 pub mod profile;

@@ -33,6 +33,10 @@ struct Cli {
     /// Train the field methods' fields only (Table II).
     #[arg(long)]
     train_only: bool,
+    /// Check every stored plan with the independent oracle (our Panda, and the real one's
+    /// meshes when `../shared` is there); fail when it finds a violation.
+    #[arg(long)]
+    check_plans: bool,
     /// The output folder (default: `target/pomnetf/<profile>`).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -79,6 +83,7 @@ fn run_cli(cli: &Cli) -> anyhow::Result<PathBuf> {
         out_dir: out.clone(),
         objects_dir: cli.objects_dir.clone(),
         train_only: cli.train_only,
+        check_plans: cli.check_plans,
         progress: true,
     };
     run(&opts)?;

@@ -38,6 +38,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::cases::{Query, random_queries_where};
+use crate::check_plans::{PlanCheck, check_dir};
 use crate::fixture::trained_field;
 use crate::profile::{Method, Profile, resolve_objects};
 
@@ -59,6 +60,9 @@ pub struct RunOptions {
     pub objects_dir: Option<PathBuf>,
     /// Train the fields only (Table II), plan nothing.
     pub train_only: bool,
+    /// Check every stored plan with the independent oracle ([`crate::check_plans`]) and fail
+    /// the run, after writing its record, when it finds a violation.
+    pub check_plans: bool,
     /// Progress bars on stderr.
     pub progress: bool,
 }
@@ -119,6 +123,9 @@ pub struct MethodResults {
     pub summary: Summary,
     /// One record per case, in case order.
     pub records: Vec<CaseRecord>,
+    /// The independent oracle's check of the stored plans ([`RunOptions::check_plans`]).
+    #[serde(default)]
+    pub plan_check: Option<PlanCheck>,
 }
 
 /// Mean, standard deviation and count of Time and Length over the solved cases, and SR.
@@ -253,6 +260,9 @@ pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
                 .with_context(|| format!("grasps of `{}`", o.name))
         })
         .collect::<anyhow::Result<_>>()?;
+    // The real Panda's meshes for the oracle, when `../shared` is there.
+    let real = if opts.check_plans { pomnetf_oracle::panda::real() } else { None };
+    let mut failed_checks: Vec<String> = Vec::new();
     let mut res = Results {
         schema: RESULTS_SCHEMA,
         profile: profile.name.clone(),
@@ -308,8 +318,20 @@ pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
         if !opts.train_only {
             for &method in &methods {
                 stage(opts, &format!("{}: planning with {}", scene.name, method.name()));
-                let m =
+                let mut m =
                     run_method(opts, &scene, &robot, &reach, &objects, &grasps, &cases, method)?;
+                if opts.check_plans {
+                    stage(
+                        opts,
+                        &format!("{}: the oracle on {}'s plans", scene.name, method.name()),
+                    );
+                    let dir = plans_dir(&opts.out_dir, &scene, method);
+                    let check = check_dir(&dir, &scene, &objects, &cases.queries, real.as_ref())?;
+                    if !check.passed() {
+                        failed_checks.push(format!("{} {}", scene.name, method.name()));
+                    }
+                    m.plan_check = Some(check);
+                }
                 scene_res.methods.push(m);
             }
         }
@@ -319,6 +341,22 @@ pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
     let path = opts.out_dir.join(if opts.train_only { "training.json" } else { "results.json" });
     let text = serde_json::to_string_pretty(&res).expect("results serialize");
     dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
+    if !failed_checks.is_empty() {
+        let mut lines = Vec::new();
+        for m in res.scenes.iter().flat_map(|s| s.methods.iter().map(move |m| (s, m))) {
+            if let (scene, MethodResults { plan_check: Some(c), method, .. }) = m {
+                for v in c.ours.iter().chain(c.real.iter().flatten()).take(20) {
+                    lines.push(format!("  {} {}: {v}", scene.scene, method.name()));
+                }
+            }
+        }
+        anyhow::bail!(
+            "the oracle refuses stored plans of {} (record in {}):\n{}",
+            failed_checks.join(", "),
+            path.display(),
+            lines.join("\n")
+        );
+    }
     Ok(res)
 }
 
@@ -516,7 +554,13 @@ fn run_method(
         .filter(|s| s.key == key)
     {
         let summary = summarize(&stored.records);
-        return Ok(MethodResults { method, reused: true, summary, records: stored.records });
+        return Ok(MethodResults {
+            method,
+            reused: true,
+            summary,
+            records: stored.records,
+            plan_check: None,
+        });
     }
     let evaluator = match method.variant() {
         Some(_) => Some(FieldEvaluator::load(&dir)?),
@@ -584,7 +628,7 @@ fn run_method(
     let text = serde_json::to_string(&stored).expect("records serialize");
     dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
     let summary = summarize(&stored.records);
-    Ok(MethodResults { method, reused: false, summary, records: stored.records })
+    Ok(MethodResults { method, reused: false, summary, records: stored.records, plan_check: None })
 }
 
 /// The folder of a method's stored plans on a scene's cases.

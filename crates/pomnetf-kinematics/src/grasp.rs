@@ -294,6 +294,11 @@ struct Draw {
 /// Contacts closer than this are no grasp (a fold of the surface, not a wall), meters.
 const MIN_WIDTH: Real = 5e-4;
 
+/// The clearance the hand's boxes keep from the object's collision shapes and its surface at
+/// a grasp's opening (and what the fingers sweep closing), meters: a finger flush with another part's face (a clamp's thicker pivot beside the
+/// jaw it closes on) is refused.
+pub const SHAPE_CLEARANCE: Real = 5e-4;
+
 /// Below this many surface points the candidates are evaluated on the calling thread.
 const PAR_MIN_POINTS: usize = 32;
 
@@ -444,31 +449,35 @@ impl Context<'_> {
     }
 
     /// Whether a box of the hand, `(tcp_from_box, box)`, with the tool frame at
-    /// `obj_from_grasp` intersects the object's collision shapes. A pair of shapes parry cannot
-    /// test counts as an intersection.
+    /// `obj_from_grasp` comes within [`SHAPE_CLEARANCE`] of the object's collision shapes (the
+    /// box is grown by it, so a finger flush with a face of another part is a contact, not a
+    /// miss decided by rounding). A pair of shapes parry cannot test counts as an intersection.
     fn meets_shapes(
         &self,
         obj_from_grasp: &Isometry3<Real>,
         (tcp_from_box, cuboid): &(Isometry3<Real>, Cuboid),
     ) -> bool {
         let collision = self.object.collision().as_ref();
+        let grown = Cuboid::new(cuboid.half_extents.add_scalar(SHAPE_CLEARANCE));
         intersection_test(
             &(obj_from_grasp * tcp_from_box),
-            cuboid,
+            &grown,
             &Isometry3::identity(),
             collision,
         )
         .unwrap_or(true)
     }
 
-    /// Whether a box of the hand, as in [`Context::meets_shapes`], meets the surface mesh.
+    /// Whether a box of the hand, as in [`Context::meets_shapes`] (grown by the same
+    /// clearance), meets the surface mesh.
     fn meets_mesh(
         &self,
         obj_from_grasp: &Isometry3<Real>,
         (tcp_from_box, cuboid): &(Isometry3<Real>, Cuboid),
     ) -> bool {
         let mesh = self.surface.mesh();
-        intersection_test(&(obj_from_grasp * tcp_from_box), cuboid, &Isometry3::identity(), mesh)
+        let grown = Cuboid::new(cuboid.half_extents.add_scalar(SHAPE_CLEARANCE));
+        intersection_test(&(obj_from_grasp * tcp_from_box), &grown, &Isometry3::identity(), mesh)
             .unwrap_or(true)
     }
 }

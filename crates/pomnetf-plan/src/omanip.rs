@@ -571,7 +571,7 @@ impl Ctx<'_, '_> {
             }
         }
         if !tried_before {
-            self.no_grasp.insert(key, farthest.clone());
+            self.no_grasp.insert(key, farthest);
         }
         if depth >= self.depth_limit {
             return Ok(None);

@@ -1,19 +1,28 @@
 use super::*;
 use pomnetf_geometry::AlwaysReachable;
 use pomnetf_geometry::distance::signed_distance;
+use pomnetf_geometry::placement::{RestConfig, Rests};
 
 #[test]
-fn queries_are_valid_separated_and_seeded() {
+fn queries_are_stable_rests_separated_and_seeded() {
     let scene = Scene::builtin("tabletop").unwrap();
     let objects =
         vec![Object::builtin("004_sugar_box").unwrap(), Object::builtin("025_mug").unwrap()];
     let a = random_queries(&scene, &objects, &AlwaysReachable, 12, 3, 0.2);
     assert_eq!(a.len(), 12);
+    let oracle = pomnetf_oracle::OracleConfig::default();
     for q in &a {
         let object = &objects[q.object];
-        for p in [q.start, q.goal] {
+        let rests = Rests::new(object, &RestConfig::default()).unwrap();
+        for (p, at) in [(q.start, q.start_rest), (q.goal, q.goal_rest)] {
             assert!(scene.in_workspace(&p), "{p:?}");
             assert!(signed_distance(&scene, object, &p.to_isometry()) > 0.0, "{p:?} collides");
+            // A stable rest by the rule, on the support and face the case records...
+            let placement = rests.rest_of(&scene, object, &p).unwrap();
+            assert_eq!((placement.support, placement.face), (at.support, at.face));
+            // ... and by the oracle's own computation (its own center of mass and contacts).
+            pomnetf_oracle::check_rest(&scene, object, &p, &oracle)
+                .unwrap_or_else(|e| panic!("{p:?}: {e}"));
         }
         assert!(q.start.translation_distance(&q.goal) >= 0.2);
     }

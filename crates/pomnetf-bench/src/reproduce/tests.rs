@@ -49,6 +49,7 @@ fn cases_are_stored_reused_and_redrawn_when_their_inputs_change() {
         out_dir: dir.clone(),
         objects_dir: None,
         train_only: false,
+        check_plans: false,
         progress: false,
     };
     let scene = Scene::builtin("tabletop").unwrap();
@@ -97,5 +98,15 @@ fn cases_are_stored_reused_and_redrawn_when_their_inputs_change() {
     let c = case_file(&unchecked);
     assert_eq!(c.held_ends, "not checked");
     assert_eq!(case_file(&opts), a, "redrawn the same with the check back on");
+    // A stored case whose end is not a stable rest (lifted 1 cm off the table) is refused,
+    // naming the file and the end.
+    let mut tampered = a.clone();
+    tampered.queries[1].goal.z += 0.01;
+    std::fs::write(&path, serde_json::to_string(&tampered).unwrap()).unwrap();
+    let err = super::case_file(&opts, &scene, &robot, &seen, &unseen, &grasps, &reach)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("tabletop.json") && err.contains("queries[1].goal"), "{err}");
+    assert!(err.contains("not a stable rest"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -382,3 +382,33 @@ fn every_ycb_object_that_fits_gets_ten_grasps() {
         }
     }
 }
+
+/// The grasps every benchmark uses: those of the 50 built-in objects (the sampler's defaults,
+/// seed 0, as `pomnetf-bench` caches them), every one of them through the independent checks.
+#[test]
+fn the_grasps_of_every_builtin_object_pass_the_independent_checks() {
+    let objects = pomnetf_geometry::object::builtin_objects(None).unwrap();
+    assert_eq!(objects.len(), 50);
+    let (gripper, cfg) = (Gripper::panda(), GraspConfig::default());
+    let counts: Vec<(String, usize)> = objects
+        .par_iter()
+        .map(|object| {
+            let grasps = sample_grasps_seeded(object, &gripper, &cfg, 0);
+            check_valid(object, &grasps);
+            (object.name.clone(), grasps.len())
+        })
+        .collect();
+    let total: usize = counts.iter().map(|c| c.1).sum();
+    let none: Vec<&str> = counts.iter().filter(|c| c.1 == 0).map(|c| c.0.as_str()).collect();
+    eprintln!(
+        "{total} grasps of {} built-in objects checked; without grasps: {none:?}",
+        counts.len()
+    );
+    // Wider than the hand's 8 cm everywhere (a 10.2 cm can, a 9 cm cube, 12.7 and 9.5 cm
+    // balls): no grasp, which the benchmark reports as `no-grasps`.
+    assert_eq!(
+        none,
+        ["002_master_chef_can", "036_wood_block", "053_mini_soccer_ball", "054_softball"]
+    );
+    assert!(total > 30_000, "{total} grasps");
+}

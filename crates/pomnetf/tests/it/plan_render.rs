@@ -51,6 +51,7 @@ fn small_plan() -> Plan {
         before: 0,
         after: 1,
         transit: vec![first.joint_path[7].clone(), second.joint_path[0].clone()],
+        opening: 0.06,
     };
     let mut object_path = first.object_path.clone();
     object_path.extend_from_slice(&second.object_path[1..]);
