@@ -1,9 +1,11 @@
 //! Project automation, run as `cargo xtask <command>` (STYLE.md §9).
 //!
 //! - `reproduce-table1 [--profile quick|smoke|paper|FILE] [--scenes a,b] [--methods a,b]
-//!   [--objects-dir DIR]`: builds and runs `pomnetf-bench` (release; the smoke profile in the
-//!   dev profile, which CI has built already), then renders the paper's Table I with the
-//!   paper's figures beside ours into `target/pomnetf/table1.{md,json}` and prints it.
+//!   [--objects-dir DIR] [--check-plans]`: builds and runs `pomnetf-bench` (release; the smoke
+//!   profile in the dev profile, which CI has built already), then renders the paper's Table I
+//!   with the paper's figures beside ours into `target/pomnetf/table1.{md,json}` and prints
+//!   it. `--check-plans` (always on for the smoke profile) has every stored plan checked by the
+//!   independent oracle, and the run fails when it refuses one.
 //! - `reproduce-table2 [same flags]`: trains (or reuses) the field methods' fields and renders
 //!   the training hours beside the paper's into `target/pomnetf/table2.{md,json}`.
 //! - `bench-check [--update] [--tolerance 1.5] [--only a,b] [--rounds N]`: times the hot paths
@@ -24,7 +26,7 @@ mod tidy;
 
 const USAGE: &str = "usage: cargo xtask <reproduce-table1 | reproduce-table2> \
                      [--profile quick|smoke|paper|FILE] [--scenes a,b] [--methods a,b] \
-                     [--objects-dir DIR]\n       cargo xtask bench-check [--update] \
+                     [--objects-dir DIR] [--check-plans]\n       cargo xtask bench-check [--update] \
                      [--tolerance 1.5] [--only a,b] [--rounds N] [--baseline FILE]";
 
 fn main() -> ExitCode {
@@ -68,12 +70,17 @@ struct Flags {
     scenes: Option<String>,
     methods: Option<String>,
     objects_dir: Option<String>,
+    check_plans: bool,
 }
 
 fn parse_flags(args: &[String]) -> anyhow::Result<Flags> {
     let mut flags = Flags::default();
     let mut it = args.iter();
     while let Some(flag) = it.next() {
+        if flag == "--check-plans" {
+            flags.check_plans = true;
+            continue;
+        }
         let (name, inline) = match flag.split_once('=') {
             Some((n, v)) => (n, Some(v.to_string())),
             None => (flag.as_str(), None),
@@ -128,6 +135,10 @@ fn reproduce(args: &[String], table: Table) -> anyhow::Result<()> {
         if let Some(v) = value {
             run.args([flag, v]);
         }
+    }
+    // CI's smoke run has every stored plan checked by the independent oracle.
+    if table == Table::One && (flags.check_plans || profile == "smoke") {
+        run.arg("--check-plans");
     }
     if table == Table::Two {
         run.arg("--train-only");
@@ -222,6 +233,8 @@ mod tests {
         let f = parse_flags(&args).unwrap();
         assert_eq!(f.profile.as_deref(), Some("smoke"));
         assert_eq!(f.scenes.as_deref(), Some("tabletop,cabinet"));
+        assert!(!f.check_plans);
+        assert!(parse_flags(&["--check-plans".into()]).unwrap().check_plans);
         assert!(parse_flags(&["--fast".into()]).is_err());
         assert!(parse_flags(&["--profile".into()]).is_err());
     }

@@ -54,7 +54,10 @@ pub fn check_dir(
 ) -> anyhow::Result<PlanCheck> {
     let started = std::time::Instant::now();
     let ours = pomnetf_oracle::panda::ours();
-    let cfg = OracleConfig::default();
+    // The hand follows the stated object path within the validator's bounds (5 mm, 0.05 rad:
+    // the smoothed motion may leave the IK waypoints' 1 mm by the smoother's allowance); the
+    // object where the hand really carries it is checked against everything either way.
+    let cfg = pomnetf_oracle::panda::with_validator_hand_bounds(OracleConfig::default());
     let mut res = PlanCheck {
         plans: 0,
         with_regrasp: 0,
