@@ -345,8 +345,10 @@ pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
         let mut lines = Vec::new();
         for m in res.scenes.iter().flat_map(|s| s.methods.iter().map(move |m| (s, m))) {
             if let (scene, MethodResults { plan_check: Some(c), method, .. }) = m {
-                for v in c.ours.iter().chain(c.real.iter().flatten()).take(20) {
-                    lines.push(format!("  {} {}: {v}", scene.scene, method.name()));
+                let ours = c.ours.iter().map(|v| ("our Panda", v));
+                let real = c.real.iter().flatten().map(|v| ("the real Panda's meshes", v));
+                for (robot, v) in ours.chain(real).take(20) {
+                    lines.push(format!("  {} {} ({robot}): {v}", scene.scene, method.name()));
                 }
             }
         }
