@@ -1,7 +1,7 @@
 //! The field planner on a trained tabletop field: a POM-NeTF field trained here (a fixed number
 //! of steps, about a minute in the test profile) for the sugar box and the mug, then the full
 //! planner (flow of Eq. 13, OManip with the Panda, smoothing, validation) on seeded tabletop
-//! queries.
+//! pick-and-place cases (stable rests at both ends, held by the arm there, as the benchmark's).
 //!
 //! - Every plan reported solved passes a denser validation than the planner's own (1 mm and
 //!   half-degree object steps, arm collisions every 0.0025 rad), run here independently.
@@ -11,7 +11,7 @@
 
 use candle_core::{DType, Device};
 use candle_nn::VarMap;
-use pomnetf_bench::cases::random_queries;
+use pomnetf_bench::cases::random_queries_where;
 use pomnetf_bench::fixture::trained_field;
 use pomnetf_field::config::ModelConfig;
 use pomnetf_field::eval::FieldEvaluator;
@@ -19,13 +19,15 @@ use pomnetf_field::model::{PoseNormalization, TimeFieldNet};
 use pomnetf_field::train::TrainConfig;
 use pomnetf_geometry::dataset::DatasetConfig;
 use pomnetf_geometry::sample::PairSamplerConfig;
-use pomnetf_geometry::{AlwaysReachable, Object, Scene};
-use pomnetf_kinematics::Robot;
+use pomnetf_geometry::{AlwaysReachable, Object, Pose, Scene};
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
+use pomnetf_kinematics::{Grasp, Robot};
 use pomnetf_plan::{
-    FieldPlanner, FieldPlannerConfig, FlowStop, PlanOutcome, PlanValidationConfig, Planner,
-    Problem, ValidationConfig, check_plan,
+    FieldPlanner, FieldPlannerConfig, FlowStop, HoldConfig, PlanOutcome, PlanValidationConfig,
+    Planner, Problem, ValidationConfig, check_plan, hold_at,
 };
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 
 /// Queries planned.
 const QUERIES: usize = 16;
@@ -38,8 +40,8 @@ fn a_trained_tabletop_field_plans_most_queries_and_every_plan_validates() {
     let dir = tempfile::tempdir().unwrap();
     let data =
         DatasetConfig { tuples_per_object: 4000, seed: 0, sampler: PairSamplerConfig::default() };
-    // A step budget, with a time guard for a slow machine.
-    let train = TrainConfig { steps: 500, max_seconds: 150.0, ..TrainConfig::default() };
+    // A step budget (the same field on any machine: no time cap, which a loaded machine hit).
+    let train = TrainConfig { steps: 500, max_seconds: 3600.0, ..TrainConfig::default() };
     let trained =
         trained_field(&scene, &objects, &AlwaysReachable, &data, &train, dir.path(), false)
             .unwrap();
@@ -79,18 +81,33 @@ fn plan_all(scene: &Scene, objects: &[Object], evaluator: &FieldEvaluator) -> (u
     };
     dense.arm.resolution = 0.0025;
     let (mut solved, mut met) = (0, 0);
-    for q in random_queries(scene, objects, &AlwaysReachable, QUERIES, 3, 0.2) {
+    let grasps: Vec<Vec<Grasp>> = objects
+        .iter()
+        .map(|o| sample_grasps_seeded(o, &Gripper::panda(), &GraspConfig::default(), 0))
+        .collect();
+    // Pick-and-place cases as the benchmark draws them: rest to rest, the arm holding the
+    // object at both ends.
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let hold = HoldConfig::default();
+    let mut held = |k: usize, p: &Pose| {
+        hold_at(scene, &objects[k], &robot, &grasps[k], p, &hold, &mut rng).is_some()
+    };
+    let mut failures = Vec::new();
+    for q in random_queries_where(scene, objects, &AlwaysReachable, QUERIES, 3, 0.2, &mut held) {
         let object = &objects[q.object];
-        let grasps = sample_grasps_seeded(object, &Gripper::panda(), &GraspConfig::default(), 0);
+        let grasps = &grasps[q.object];
         let field = evaluator.bind(object.cloud()).unwrap();
         let planner = FieldPlanner::new("pom-netf", &field, FieldPlannerConfig::default()).unwrap();
-        let problem = Problem::new(scene, object, &robot, &grasps, q.start, q.goal).unwrap();
+        let problem = Problem::new(scene, object, &robot, grasps, q.start, q.goal).unwrap();
         let outcome = planner.plan(&problem).unwrap();
         let stats = match &outcome {
             PlanOutcome::Solved(p) => &p.stats,
             PlanOutcome::Failed(f) => &f.stats,
         };
         met += usize::from(stats.flow.as_ref().is_some_and(|f| f.stop == FlowStop::Met));
+        if let PlanOutcome::Failed(f) = &outcome {
+            failures.push(serde_json::to_value(&f.reason).unwrap()["kind"].to_string());
+        }
         if let PlanOutcome::Solved(plan) = &outcome {
             solved += 1;
             if let Err(e) = check_plan(&problem, plan, &dense) {
@@ -110,5 +127,6 @@ fn plan_all(scene: &Scene, objects: &[Object], evaluator: &FieldEvaluator) -> (u
             pomnetf_oracle::panda::check_solved(&what, &json, scene, object, &cfg);
         }
     }
+    eprintln!("failures: {failures:?}");
     (solved, met)
 }
