@@ -13,15 +13,13 @@ use pomnetf_kinematics::grasp::{
 };
 use rayon::prelude::*;
 
-/// The Panda hand's boxes as `data/robots/panda/panda.urdf` states them (the official hand
-/// and finger meshes inside with a 5 mm margin, the fingers' inner faces at the pads), written
-/// out here rather than taken from `Gripper::boxes`: (center in the tool frame, half-extents)
-/// of the palm and both fingers.
+/// The Panda hand's boxes as the issue states them, written out here rather than taken from
+/// `Gripper::boxes`: (center in the tool frame, half-extents) of the palm and both fingers.
 fn panda_boxes(opening: Real) -> [(Vector3<Real>, Vector3<Real>); 3] {
-    let finger = Vector3::new(0.0155, 0.01575, 0.0319);
-    let y = opening / 2.0 + 0.01575;
+    let finger = Vector3::new(0.01, 0.0105, 0.027);
+    let y = opening / 2.0 + 0.0105;
     [
-        (Vector3::new(0.0, -0.00175, -0.0834), Vector3::new(0.0367, 0.10725, 0.051)),
+        (Vector3::new(0.0, 0.0, -0.07), Vector3::new(0.03, 0.10, 0.03)),
         (Vector3::new(0.0, -y, -0.018), finger),
         (Vector3::new(0.0, y, -0.018), finger),
     ]
