@@ -588,11 +588,14 @@ pub fn check_transit(
         return Err(arm_failure(robot, scene, &f));
     }
     let mut resting = RestingObject::new(robot, scene, object, rest, cfg);
-    let failed =
-        checked_configurations(path, cfg.resolution, |index, s, q| match resting.contact(q) {
-            Some(contact) => ControlFlow::Break((index, s, contact)),
-            None => ControlFlow::Continue(()),
-        });
+    // The open hand passes within millimetres of the object it lets go of and takes again:
+    // that pass is checked at a finer resolution than the arm's (a graze of a finger between
+    // two configurations 0.005 rad apart was found by a denser check).
+    let fine = cfg.resolution / RESTING_REFINE;
+    let failed = checked_configurations(path, fine, |index, s, q| match resting.contact(q) {
+        Some(contact) => ControlFlow::Break((index, s, contact)),
+        None => ControlFlow::Continue(()),
+    });
     match failed {
         ControlFlow::Break((index, s, contact)) => {
             let contact = contact_record(robot, scene, &contact);
@@ -602,10 +605,15 @@ pub fn check_transit(
     }
 }
 
+/// How much finer than the arm's resolution [`check_transit`] checks the links against the
+/// resting object.
+const RESTING_REFINE: Real = 4.0;
+
 /// A quick rejection before [`check_transit`]: every `stride`-th of the configurations
 /// [`check_transit`] checks (the same ones, by [`checked_configurations`]), each checked for
-/// both of its passes at once (the arm against the scene and itself, then the links other than
-/// the hand against the object resting at `rest`). True when one collides, and then
+/// each of its passes (the arm against the scene and itself at the arm's resolution, then
+/// every link against the object resting at `rest` at its finer one). True when one collides,
+/// and then
 /// [`check_transit`] fails on the same path; false says nothing. A transit that collides far
 /// from its start is found after a `stride`-th of the checks, where [`check_transit`] checks
 /// every configuration before it, and all of them once more for the resting object.
@@ -625,19 +633,22 @@ pub fn transit_probe_collides(
     let stride = stride.max(1);
     let mut resting = RestingObject::new(robot, scene, object, rest, cfg);
     let mut ws = CollisionWorkspace::new(robot);
-    let mut counter = 0usize;
-    let hit = checked_configurations(path, cfg.resolution, |index, _, q| {
-        // The first waypoint always, then every stride-th interpolated configuration.
-        let probed = index == 0 || {
-            counter += 1;
-            counter.is_multiple_of(stride)
-        };
-        let collides = probed
-            && (check_q(robot, scene, q, None, &cfg.collision, &mut ws).is_some()
-                || resting.contact(q).is_some());
-        if collides { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
-    });
-    hit.is_break()
+    // Each pass on its own configurations (the resting object's are finer): the first
+    // waypoint always, then every stride-th interpolated configuration.
+    let mut probe = |resolution: Real, collides: &mut dyn FnMut(&[Real]) -> bool| {
+        let mut counter = 0usize;
+        checked_configurations(path, resolution, |index, _, q| {
+            let probed = index == 0 || {
+                counter += 1;
+                counter.is_multiple_of(stride)
+            };
+            if probed && collides(q) { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+        })
+        .is_break()
+    };
+    probe(cfg.resolution, &mut |q| {
+        check_q(robot, scene, q, None, &cfg.collision, &mut ws).is_some()
+    }) || probe(cfg.resolution / RESTING_REFINE, &mut |q| resting.contact(q).is_some())
 }
 
 /// Calls `visit(waypoint index, s, q)` for every configuration the transit checks look at
