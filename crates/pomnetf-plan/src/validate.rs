@@ -635,7 +635,7 @@ pub fn transit_probe_collides(
     let mut ws = CollisionWorkspace::new(robot);
     // Each pass on its own configurations (the resting object's are finer): the first
     // waypoint always, then every stride-th interpolated configuration.
-    let mut probe = |resolution: Real, collides: &mut dyn FnMut(&[Real]) -> bool| {
+    let probe = |resolution: Real, collides: &mut dyn FnMut(&[Real]) -> bool| {
         let mut counter = 0usize;
         checked_configurations(path, resolution, |index, _, q| {
             let probed = index == 0 || {
