@@ -40,8 +40,8 @@ use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
 use pomnetf_kinematics::ik::{IkWorkspace, solve_with};
 use pomnetf_kinematics::{CollisionConfig, IkConfig, Robot};
 use pomnetf_plan::{
-    FieldPlanner, FieldPlannerConfig, FlowConfig, PlanOutcome, PlanValidationConfig, Planner,
-    Problem, check_plan, object_path_within,
+    FieldPlanner, FieldPlannerConfig, FlowConfig, Limits, PlanOutcome, PlanValidationConfig,
+    Planner, Problem, check_plan, object_path_within,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -431,19 +431,23 @@ pub fn workloads<'a>(fx: &'a Fixtures, only: Option<&[String]>) -> Result<Vec<Wo
             ConstantSpeedField { metric: PoseMetric { rot_weight: config.rot_weight }, speed: 1.0 };
         let planner = FieldPlanner::new("constant-speed", field, FieldPlannerConfig::default())?;
         let mut solved = Vec::new();
+        // Rest-to-rest queries; a query the planner does not solve within a second is not a
+        // workload (most of them cross the block, where a straight flow cannot).
+        let limits = Limits { time_s: 1.0 };
         for q in random_queries(&scene, std::slice::from_ref(&sugar), &AlwaysReachable, 64, 7, 0.2)
         {
-            let problem = Problem::new(&scene, &sugar, &robot, &grasps, q.start, q.goal)?;
+            let problem = Problem::new(&scene, &sugar, &robot, &grasps, q.start, q.goal)?
+                .with_limits(limits)?;
             if let PlanOutcome::Solved(plan) = planner.plan(&problem)? {
                 solved.push((q, plan));
-                if solved.len() == 4 {
+                if solved.len() == 2 {
                     break;
                 }
             }
         }
-        if solved.len() < 4 {
+        if solved.len() < 2 {
             bail!(
-                "the constant-speed planner solved {} of 64 tabletop queries, not 4",
+                "the constant-speed planner solved {} of 64 tabletop queries, not 2",
                 solved.len()
             );
         }
@@ -453,10 +457,11 @@ pub fn workloads<'a>(fx: &'a Fixtures, only: Option<&[String]>) -> Result<Vec<Wo
             let cases: Vec<_> = solved.iter().map(|(q, _)| *q).collect();
             res.push(Workload::new(
                 "omanip_plan",
-                "4 full tabletop plans (flow, OManip, smoothing, validation)",
+                "2 full rest-to-rest tabletop plans (flow, OManip, smoothing, validation)",
                 move || {
                     for q in &cases {
                         let problem = Problem::new(&s, &o, &r, &g, q.start, q.goal)
+                            .and_then(|p| p.with_limits(limits))
                             .expect("a query that was valid at setup");
                         black_box(planner.plan(&problem).expect("a valid query plans"));
                     }
@@ -465,7 +470,7 @@ pub fn workloads<'a>(fx: &'a Fixtures, only: Option<&[String]>) -> Result<Vec<Wo
         }
         if wanted("check_plan") {
             let vcfg = PlanValidationConfig::default();
-            res.push(Workload::new("check_plan", "validation of 4 tabletop plans", move || {
+            res.push(Workload::new("check_plan", "validation of 2 rest-to-rest tabletop plans", move || {
                 for (q, plan) in &solved {
                     let problem = Problem::new(&s, &o, &r, &g, q.start, q.goal)
                         .expect("a query that was valid at setup");
