@@ -461,8 +461,9 @@ pub fn workloads<'a>(fx: &'a Fixtures, only: Option<&[String]>) -> Result<Vec<Wo
                 move || {
                     for q in &cases {
                         let problem = Problem::new(&s, &o, &r, &g, q.start, q.goal)
-                            .and_then(|p| p.with_limits(limits))
-                            .expect("a query that was valid at setup");
+                            .expect("a query that was valid at setup")
+                            .with_limits(limits)
+                            .expect("a positive time limit");
                         black_box(planner.plan(&problem).expect("a valid query plans"));
                     }
                 },
@@ -470,13 +471,17 @@ pub fn workloads<'a>(fx: &'a Fixtures, only: Option<&[String]>) -> Result<Vec<Wo
         }
         if wanted("check_plan") {
             let vcfg = PlanValidationConfig::default();
-            res.push(Workload::new("check_plan", "validation of 2 rest-to-rest tabletop plans", move || {
-                for (q, plan) in &solved {
-                    let problem = Problem::new(&s, &o, &r, &g, q.start, q.goal)
-                        .expect("a query that was valid at setup");
-                    black_box(check_plan(&problem, plan, &vcfg).is_ok());
-                }
-            }));
+            res.push(Workload::new(
+                "check_plan",
+                "validation of 2 rest-to-rest tabletop plans",
+                move || {
+                    for (q, plan) in &solved {
+                        let problem = Problem::new(&s, &o, &r, &g, q.start, q.goal)
+                            .expect("a query that was valid at setup");
+                        black_box(check_plan(&problem, plan, &vcfg).is_ok());
+                    }
+                },
+            ));
         }
     }
     Ok(res)
