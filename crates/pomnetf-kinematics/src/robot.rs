@@ -417,18 +417,7 @@ impl Robot {
                 res.held[k].value = multiplier * res.held[of].value + offset;
             }
         }
-        for h in &res.held {
-            res.frames[h.frame].parent_from_origin =
-                h.parent_from_origin * h.kind.motion(&h.axis, h.value);
-        }
-        res.digest = digest_hex(
-            format!(
-                "{}|{:?}",
-                res.digest,
-                res.held.iter().map(|h| (&h.name, h.value)).collect::<Vec<_>>()
-            )
-            .as_bytes(),
-        );
+        res.place_held();
         res
     }
 
@@ -461,6 +450,13 @@ impl Robot {
                 self.held[k].value = multiplier * value + offset;
             }
         }
+        self.place_held();
+        self.self_pairs = crate::collision::default_self_pairs(&self);
+        Ok(self)
+    }
+
+    /// The held joints' frames moved to their values, and the digest extended by them.
+    fn place_held(&mut self) {
         for h in &self.held {
             self.frames[h.frame].parent_from_origin =
                 h.parent_from_origin * h.kind.motion(&h.axis, h.value);
@@ -473,8 +469,6 @@ impl Robot {
             )
             .as_bytes(),
         );
-        self.self_pairs = crate::collision::default_self_pairs(&self);
-        Ok(self)
     }
 }
 
