@@ -155,16 +155,17 @@ pub struct Gripper {
     /// Panda: 0.08.
     pub max_opening: Real,
     /// Half-extents of the palm box along the tool x, y, z axes, meters.
-    /// Panda: (0.03, 0.10, 0.03).
+    /// Panda: (0.0367, 0.10725, 0.051).
     pub palm_half_extents: Vector3<Real>,
-    /// Center of the palm box, tool frame, meters. Panda: (0, 0, -0.07).
+    /// Center of the palm box, tool frame, meters. Panda: (0, -0.00175, -0.0834) (the palm's
+    /// top face at z = -0.0324).
     pub palm_center: Vector3<Real>,
     /// Half-extents of each finger box along the tool x, y, z axes, meters.
-    /// Panda: (0.01, 0.0105, 0.027).
+    /// Panda: (0.0155, 0.01575, 0.0319).
     pub finger_half_extents: Vector3<Real>,
     /// Tool-frame z of the finger boxes' centers, meters; at opening w their centers are at
     /// y = -(w/2 + `finger_half_extents.y`) and +(w/2 + `finger_half_extents.y`), so that the
-    /// inner faces are w apart. Panda: -0.018 (the fingertips reach z = 0.009).
+    /// inner faces are w apart. Panda: -0.018 (the fingertips reach z = 0.0139).
     pub finger_center_z: Real,
 }
 
@@ -235,13 +236,16 @@ pub struct Grasp {
 }
 
 impl Gripper {
-    /// The Franka Emika Panda hand: 0.08 m opening, and the boxes of the field docs.
+    /// The Franka Emika Panda hand: 0.08 m opening, and the boxes of the field docs, which are
+    /// the hand's and fingers' collision boxes of `data/robots/panda/panda.urdf` (the official
+    /// hand and finger meshes inside them with a 5 mm margin, but for the fingers' inner faces,
+    /// which are the pads; a test keeps the two the same).
     pub fn panda() -> Gripper {
         Gripper {
             max_opening: 0.08,
-            palm_half_extents: Vector3::new(0.03, 0.10, 0.03),
-            palm_center: Vector3::new(0.0, 0.0, -0.07),
-            finger_half_extents: Vector3::new(0.01, 0.0105, 0.027),
+            palm_half_extents: Vector3::new(0.0367, 0.10725, 0.051),
+            palm_center: Vector3::new(0.0, -0.00175, -0.0834),
+            finger_half_extents: Vector3::new(0.0155, 0.01575, 0.0319),
             finger_center_z: -0.018,
         }
     }

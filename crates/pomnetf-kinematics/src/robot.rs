@@ -31,6 +31,9 @@ pub struct Robot {
     chain: Vec<usize>,
     tool: usize,
     self_pairs: Vec<(usize, usize)>,
+    /// Link pairs left out of self-collision checks whatever the rule finds
+    /// ([`Robot::with_allowed_pairs`]), `(a, b)` with `a < b`.
+    allowed_pairs: Vec<(usize, usize)>,
     reach_bound: Real,
     digest: String,
 }
@@ -205,6 +208,7 @@ impl Robot {
             chain,
             tool,
             self_pairs: Vec::new(),
+            allowed_pairs: Vec::new(),
             reach_bound,
             digest,
         };
@@ -273,9 +277,56 @@ impl Robot {
     }
 
     /// The frame pairs `(a, b)`, `a < b`, checked for self-collision: links of different,
-    /// non-adjacent rigid bodies that do not touch at the home configuration.
+    /// non-adjacent rigid bodies that do not touch at the home configuration, less the pairs
+    /// of [`Robot::with_allowed_pairs`].
     pub fn self_collision_pairs(&self) -> &[(usize, usize)] {
         &self.self_pairs
+    }
+
+    /// The link pairs left out of self-collision checks by [`Robot::with_allowed_pairs`].
+    pub fn allowed_pairs(&self) -> &[(usize, usize)] {
+        &self.allowed_pairs
+    }
+
+    /// The robot with the links named in `pairs` left out of each other's self-collision
+    /// checks (an SRDF's `disable_collisions`: pairs that cannot touch within the joint limits,
+    /// or that touch by design). Pairs the rule of [`Robot::self_collision_pairs`] already
+    /// leaves out are accepted. The digest records them.
+    ///
+    /// # Errors
+    /// A pair naming a link the robot does not have ([`Error::Urdf`]).
+    pub fn with_allowed_pairs(mut self, pairs: &[(&str, &str)]) -> Result<Robot> {
+        for &(a, b) in pairs {
+            let find = |name: &str| {
+                self.frame_index(name).ok_or_else(|| Error::Urdf {
+                    path: self.source.clone(),
+                    element: format!("allowed collision pair `{a}` / `{b}`"),
+                    kind: crate::error::UrdfErrorKind::UnknownFrame {
+                        name: name.to_string(),
+                        known: self
+                            .frames
+                            .iter()
+                            .map(|f| f.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                    },
+                })
+            };
+            let (ia, ib) = (find(a)?, find(b)?);
+            let pair = (ia.min(ib), ia.max(ib));
+            if !self.allowed_pairs.contains(&pair) {
+                self.allowed_pairs.push(pair);
+            }
+        }
+        self.allowed_pairs.sort_unstable();
+        let allowed = &self.allowed_pairs;
+        self.self_pairs.retain(|p| !allowed.contains(p));
+        let names: Vec<_> = allowed
+            .iter()
+            .map(|&(a, b)| format!("{}/{}", self.frames[a].name, self.frames[b].name))
+            .collect();
+        self.digest = digest_hex(format!("{}|allowed {names:?}", self.digest).as_bytes());
+        Ok(self)
     }
 
     /// An upper bound on the distance from the first chain joint's frame origin to the tool
@@ -452,6 +503,8 @@ impl Robot {
         }
         self.place_held();
         self.self_pairs = crate::collision::default_self_pairs(&self);
+        let allowed = &self.allowed_pairs;
+        self.self_pairs.retain(|p| !allowed.contains(p));
         Ok(self)
     }
 

@@ -30,6 +30,51 @@ pub const BUILTIN_ROBOTS: [&str; 1] = ["panda"];
 /// The embedded default robot's URDF text.
 pub const PANDA_URDF: &str = include_str!("../../../data/robots/panda/panda.urdf");
 
+/// The link pairs of the built-in Panda left out of self-collision checks: those Franka's
+/// MoveIt configuration (its SRDF) disables, as facts about the arm. Most never touch within the
+/// joint limits (found by sampling the real meshes); three touch by design where the official
+/// meshes overlap at the default configuration: `panda_link5` / `panda_link7`, the hand /
+/// `panda_link5`, and the two fingers. Our shapes hold those meshes with a 5 mm margin, so
+/// these pairs would otherwise report contacts the real arm cannot make (link 5 and link 7
+/// overlapped in about a quarter of random configurations).
+pub const PANDA_ALLOWED_PAIRS: [(&str, &str); 35] = [
+    ("panda_link0", "panda_link1"),
+    ("panda_link0", "panda_link2"),
+    ("panda_link0", "panda_link3"),
+    ("panda_link0", "panda_link4"),
+    ("panda_link1", "panda_link2"),
+    ("panda_link1", "panda_link3"),
+    ("panda_link1", "panda_link4"),
+    ("panda_link2", "panda_link3"),
+    ("panda_link2", "panda_link4"),
+    ("panda_link3", "panda_link4"),
+    ("panda_link3", "panda_link5"),
+    ("panda_link3", "panda_link6"),
+    ("panda_link3", "panda_link7"),
+    ("panda_link3", "panda_rightfinger"),
+    ("panda_link4", "panda_link5"),
+    ("panda_link4", "panda_link6"),
+    ("panda_link4", "panda_link7"),
+    ("panda_link4", "panda_rightfinger"),
+    ("panda_link5", "panda_link6"),
+    ("panda_link5", "panda_link7"),
+    ("panda_link6", "panda_link7"),
+    ("panda_link6", "panda_rightfinger"),
+    ("panda_link7", "panda_rightfinger"),
+    ("panda_hand", "panda_link3"),
+    ("panda_hand", "panda_link4"),
+    ("panda_hand", "panda_link5"),
+    ("panda_hand", "panda_link6"),
+    ("panda_hand", "panda_link7"),
+    ("panda_hand", "panda_leftfinger"),
+    ("panda_hand", "panda_rightfinger"),
+    ("panda_leftfinger", "panda_link3"),
+    ("panda_leftfinger", "panda_link4"),
+    ("panda_leftfinger", "panda_link6"),
+    ("panda_leftfinger", "panda_link7"),
+    ("panda_leftfinger", "panda_rightfinger"),
+];
+
 /// How a URDF becomes a [`Robot`].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LoadOptions {
@@ -61,7 +106,11 @@ impl Robot {
             }
         };
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/robots").join(name);
-        Robot::from_urdf_str(text, Path::new(&format!("builtin:{name}")), &dir, opts)
+        let robot = Robot::from_urdf_str(text, Path::new(&format!("builtin:{name}")), &dir, opts)?;
+        match name {
+            "panda" => robot.with_allowed_pairs(&PANDA_ALLOWED_PAIRS),
+            _ => Ok(robot),
+        }
     }
 
     /// A robot from a URDF file; relative mesh paths are resolved against its folder.

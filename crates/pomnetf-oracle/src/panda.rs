@@ -59,9 +59,13 @@ pub const DISABLED_PAIRS: [(&str, &str); 35] = [
     ("panda_link7", "panda_rightfinger"),      // Never
 ];
 
+/// The folder our Panda's `<mesh>` file names are relative to: `data/robots/panda` (its
+/// links' collision polytopes, `meshes/*.stl`).
+pub const MESH_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/robots/panda");
+
 /// Our Panda, self-collision pairs as [`DISABLED_PAIRS`] allows.
 pub fn ours() -> OracleRobot {
-    OracleRobot::from_urdf_str(URDF, BASE, TOOL, None)
+    OracleRobot::from_urdf_str(URDF, BASE, TOOL, Some(std::path::Path::new(MESH_DIR)))
         .and_then(|r| r.with_allowed_pairs(&DISABLED_PAIRS))
         .expect("our Panda's URDF loads")
 }

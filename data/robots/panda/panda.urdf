@@ -2,7 +2,7 @@
 <!--
   Franka Emika Panda for pomnetf: our own description, written from Franka's published
   kinematic parameters and joint limits (the robot's datasheet / "Robot and interface
-  specifications"), with our own primitive collision shapes.
+  specifications"), with collision shapes of our own making.
 
   Kinematics: Franka's modified Denavit-Hartenberg table (Craig's convention), frame i
   reached from frame i-1 by RotX(alpha) TransX(a) RotZ(theta_i) TransZ(d):
@@ -28,19 +28,44 @@
   The hand: a parallel-jaw gripper, 0.08 m stroke (each finger 0..0.04 m along the hand's
   +-y axis from 0.0584 m above the hand frame), 0.05 m/s per finger, 70 N continuous.
 
-  Collision shapes: capsules, cylinders, spheres and boxes around each link, about 5 mm
-  outside its outer surface; capsule `length` is the cylindrical part between the caps'
-  centers. The base shape stops 5 mm above the floor it stands on. The hand's shapes, stated
-  in the panda_hand_tcp frame (z = approach, out of the palm; y = the fingers' closing axis;
-  origin between the fingertip pads), are: the palm, a box of half-extents
-  (0.03, 0.10, 0.03) centered at (0, 0, -0.07); each finger, a box of half-extents
-  (0.01, 0.0105, 0.027) centered at (0, +-(w/2 + 0.0105), -0.018) for the opening w.
+  Collision shapes: fit around Franka's official collision meshes (franka_description's
+  link0..link7, hand and finger STLs, in ../shared/assets/robots/panda; read there, never
+  copied) by the example crates/pomnetf-kinematics/examples/fit_panda_collision.rs, with a
+  margin of 5 mm: every point of each mesh's surface (not only its vertices) lies inside our
+  link's shapes at least 5 mm from their boundary. The test
+  `our_panda_shapes_hold_the_real_collision_surfaces_with_a_5_mm_margin` checks it with 20 000
+  seeded surface samples per mesh.
+  - Links 1-7: one convex polytope each, of our own making (meshes/panda_link1.stl ..
+    panda_link7.stl, 38-64 vertices; the loader takes their convex hulls): the intersection of
+    half-spaces n . x <= h(n) + 5.1 mm, h the official mesh's support function, for the six
+    axes and 21-34 of the mesh's face normals. Each half-space holds the mesh grown by the
+    margin, so the polytope does; normals were added where a corner reached farthest past it,
+    until none reaches more than 12 mm past the mesh (7 mm past the margin). (Capsule and
+    cylinder fits that hold these meshes, convex hulls spanning the joint housings, came out up
+    to 16 mm fatter than the links and bulged toward their neighbors: links 5 and 7, about
+    21 mm apart in most configurations, then overlapped in half of all configurations.)
+  - The base (link 0): a box around its mesh with the margin, except its bottom: it stops 5 mm
+    above the floor the real base stands on (the one place without the margin: the test
+    checks the base's surface lifted 10 mm off the floor).
+  - The hand and fingers: one box each, axis-aligned in the tool frame, the same boxes as the
+    grasp sampler's `Gripper::panda()` (a test keeps them equal). In the panda_hand_tcp frame
+    (z = approach, out of the palm; y = the fingers' closing axis; origin between the fingertip
+    pads): the palm, half-extents (0.0367, 0.10725, 0.051) centered at (0, -0.00175, -0.0834)
+    (the hand's mesh is not symmetric in y); each finger, half-extents (0.0155, 0.01575,
+    0.0319) centered at (0, +-(w/2 + 0.01575), -0.018) for the opening w (0..0.08 m). The
+    fingers' inner faces are the exception to the margin: they are where a grasp touches the
+    object, so each stays at the pad (the plane of the finger joint's zero, which the real pad
+    passes by 0.13 mm), and the margin holds on the finger's other five faces.
+
+  Self-collision: the URDF cannot say which link pairs to leave out; the built-in robot
+  (`Robot::panda()`) leaves out the 35 pairs Franka's MoveIt configuration disables
+  (pomnetf_kinematics::urdf::PANDA_ALLOWED_PAIRS), panda_link5 / panda_link7 among them.
 -->
 <robot name="panda">
   <link name="panda_link0">
     <collision>
-      <origin xyz="-0.041 0 0.0725"/>
-      <geometry><box size="0.225 0.19 0.135"/></geometry>
+      <origin xyz="-0.04125 0 0.07505"/>
+      <geometry><box size="0.2357 0.1994 0.1401"/></geometry>
     </collision>
   </link>
 
@@ -55,12 +80,7 @@
 
   <link name="panda_link1">
     <collision>
-      <origin xyz="0 0 -0.1"/>
-      <geometry><cylinder radius="0.06" length="0.184"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 -0.035 0" rpy="1.5707963267948966 0 0"/>
-      <geometry><capsule radius="0.06" length="0.07"/></geometry>
+      <geometry><mesh filename="meshes/panda_link1.stl"/></geometry>
     </collision>
   </link>
 
@@ -75,12 +95,7 @@
 
   <link name="panda_link2">
     <collision>
-      <origin xyz="0 -0.097 0" rpy="1.5707963267948966 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.194"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.035"/>
-      <geometry><capsule radius="0.06" length="0.07"/></geometry>
+      <geometry><mesh filename="meshes/panda_link2.stl"/></geometry>
     </collision>
   </link>
 
@@ -95,16 +110,7 @@
 
   <link name="panda_link3">
     <collision>
-      <origin xyz="0 0 -0.075"/>
-      <geometry><cylinder radius="0.06" length="0.092"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0825 0.0275 0" rpy="1.5707963267948966 0 0"/>
-      <geometry><capsule radius="0.06" length="0.055"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.04 0 -0.02" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.06" length="0.08"/></geometry>
+      <geometry><mesh filename="meshes/panda_link3.stl"/></geometry>
     </collision>
   </link>
 
@@ -119,16 +125,7 @@
 
   <link name="panda_link4">
     <collision>
-      <origin xyz="0 0 0.025"/>
-      <geometry><capsule radius="0.06" length="0.05"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="-0.0825 0.077 0" rpy="1.5707963267948966 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.094"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="-0.04 0.02 0.02" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.06" length="0.08"/></geometry>
+      <geometry><mesh filename="meshes/panda_link4.stl"/></geometry>
     </collision>
   </link>
 
@@ -143,16 +140,7 @@
 
   <link name="panda_link5">
     <collision>
-      <origin xyz="0 0 -0.2325"/>
-      <geometry><cylinder radius="0.06" length="0.065"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0.045 -0.12"/>
-      <geometry><capsule radius="0.05" length="0.18"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0.065 0" rpy="1.5707963267948966 0 0"/>
-      <geometry><capsule radius="0.06" length="0.03"/></geometry>
+      <geometry><mesh filename="meshes/panda_link5.stl"/></geometry>
     </collision>
   </link>
 
@@ -167,16 +155,7 @@
 
   <link name="panda_link6">
     <collision>
-      <origin xyz="0 0 0.01"/>
-      <geometry><sphere radius="0.055"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.088 0.0155 0" rpy="1.5707963267948966 0 0"/>
-      <geometry><cylinder radius="0.046" length="0.133"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.045 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.055" length="0.09"/></geometry>
+      <geometry><mesh filename="meshes/panda_link6.stl"/></geometry>
     </collision>
   </link>
 
@@ -191,12 +170,7 @@
 
   <link name="panda_link7">
     <collision>
-      <origin xyz="0 0 0.0795"/>
-      <geometry><cylinder radius="0.055" length="0.055"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.052 0.052 0.087"/>
-      <geometry><sphere radius="0.032"/></geometry>
+      <geometry><mesh filename="meshes/panda_link7.stl"/></geometry>
     </collision>
   </link>
 
@@ -217,10 +191,10 @@
   </joint>
 
   <link name="panda_hand">
-    <!-- The palm: centered 0.07 m behind the TCP (0.1034 - 0.07 = 0.0334 along z). -->
+    <!-- The palm: the hand's mesh with the margin; tool frame center (0, -0.00175, -0.0834). -->
     <collision>
-      <origin xyz="0 0 0.0334"/>
-      <geometry><box size="0.06 0.2 0.06"/></geometry>
+      <origin xyz="0 -0.00175 0.02"/>
+      <geometry><box size="0.0734 0.2145 0.102"/></geometry>
     </collision>
   </link>
 
@@ -232,8 +206,8 @@
 
   <link name="panda_hand_tcp"/>
 
-  <!-- Each finger moves w/2 along +-y of the hand; its pad box spans 0..0.054 m along z
-       from the finger joint (0.0584 m above the hand), so 0.009 m past the TCP. -->
+  <!-- Each finger moves w/2 along +-y of the hand; its box spans -0.0049..0.0589 m along z
+       from the finger joint (0.0584 m above the hand), so 0.0139 m past the TCP. -->
   <joint name="panda_finger_joint1" type="prismatic">
     <parent link="panda_hand"/>
     <child link="panda_leftfinger"/>
@@ -243,9 +217,10 @@
   </joint>
 
   <link name="panda_leftfinger">
+    <!-- The finger's mesh with the margin but at the inner face (y = 0, the pad). -->
     <collision>
-      <origin xyz="0 0.0105 0.027"/>
-      <geometry><box size="0.02 0.021 0.054"/></geometry>
+      <origin xyz="0 0.01575 0.027"/>
+      <geometry><box size="0.031 0.0315 0.0638"/></geometry>
     </collision>
   </link>
 
@@ -259,9 +234,10 @@
   </joint>
 
   <link name="panda_rightfinger">
+    <!-- The left finger's box mirrored (the finger mesh turned pi about z). -->
     <collision>
-      <origin xyz="0 -0.0105 0.027"/>
-      <geometry><box size="0.02 0.021 0.054"/></geometry>
+      <origin xyz="0 -0.01575 0.027"/>
+      <geometry><box size="0.031 0.0315 0.0638"/></geometry>
     </collision>
   </link>
 </robot>

@@ -36,7 +36,9 @@ fn collisions_between_free_waypoints_are_found_at_the_resolution() {
     };
     let PathFailureKind::Collision { s, contact } = f.kind else { panic!("{f:?}") };
     assert_eq!(f.index, 1);
-    assert!(s > 0.3 && s < 0.7, "s = {s}");
+    // The palm's edge (0.107 m beside the tool frame, the hand's mesh with its 5 mm margin)
+    // meets the ball a little before the middle of the sweep.
+    assert!(s > 0.2 && s < 0.7, "s = {s}");
     assert!(
         f.describe(&robot, &scene).contains("obstacle `ball`"),
         "{}",

@@ -148,7 +148,13 @@ fn primitives_keep_their_axes_along_the_link_z() {
 
 #[test]
 fn self_collision_pairs_leave_out_rigid_and_adjacent_links_and_the_allowed_ones() {
-    let all = OracleRobot::from_urdf_str(panda::URDF, panda::BASE, panda::TOOL, None).unwrap();
+    let all = OracleRobot::from_urdf_str(
+        panda::URDF,
+        panda::BASE,
+        panda::TOOL,
+        Some(std::path::Path::new(panda::MESH_DIR)),
+    )
+    .unwrap();
     let pairs = all.self_collision_pairs();
     // Adjacent (one joint apart) and rigidly joined links are never pairs.
     for (a, b) in [("panda_link0", "panda_link1"), ("panda_link7", "panda_hand")] {

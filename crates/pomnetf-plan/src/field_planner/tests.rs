@@ -284,12 +284,14 @@ dt = 0.01
 fn a_smoothed_segment_the_validation_rejects_goes_back_to_its_ik_waypoints() {
     let f = fixture();
     // The detour of `a_detour_field_is_followed`, smoothed over twice the default joint motion:
-    // the smoother cuts the bend at the via pose, the hand leaves the object path there.
+    // the smoother cuts the bend at the via pose, the hand leaves the object path there by
+    // more than a validation that holds it within 1.5 mm allows (the IK waypoints keep 1 mm).
     let start = Pose::new(0.3, 0.18, 0.2, 0.0, 0.0, 0.0);
     let goal = Pose::new(0.3, -0.18, 0.2, 0.0, 0.0, 0.0);
     let via = Pose::new(0.3, 0.0, 0.4, 0.0, 0.0, 0.0);
     let mut cfg = FieldPlannerConfig::default();
     cfg.rmp.advance_radius = 0.06;
+    cfg.validation.hand_translation = 0.0015;
     let problem = Problem::new(&f.scene, &f.object, &f.robot, &f.grasps, start, goal).unwrap();
     let outcome =
         FieldPlanner::new("test", ViaField { via }, cfg.clone()).unwrap().plan(&problem).unwrap();
@@ -311,8 +313,8 @@ fn deeper_decouple_levels_are_tried_only_after_the_shallower_ones() {
     // no grasp carries it along the flow's path, one level of decouple does, and a depth-first
     // search down the first split goes deeper.
     let f = fixture();
-    let start = on_table(&f, -Vector3::z(), [-0.17, 0.2], 0.3);
-    let goal = on_table(&f, Vector3::z(), [0.17, 0.2], 1.4);
+    let start = on_table(&f, -Vector3::z(), [-0.17, 0.22], 0.3);
+    let goal = on_table(&f, Vector3::z(), [0.17, 0.22], 1.4);
     let problem = Problem::new(&f.scene, &f.object, &f.robot, &f.grasps, start, goal).unwrap();
     let field = ConstantSpeedField { metric: PoseMetric { rot_weight: 0.1 }, speed: 1.0 };
     let run = |max_depth: usize| {
