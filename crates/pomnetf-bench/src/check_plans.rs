@@ -29,15 +29,10 @@ pub struct PlanCheck {
     pub samples: usize,
     /// Violations with our Panda (`data/robots/panda/panda.urdf`), as `<case>: <violation>`.
     pub ours: Vec<String>,
-    /// Violations with the real Panda's meshes, as `<case>: <violation>`; `None` when
-    /// `../shared/assets/robots/panda` is not there. Its links' penetrations are in
-    /// `real_arm_model` instead.
+    /// Violations with the real Panda's meshes (its links penetrating obstacles, the objects
+    /// or each other included), as `<case>: <violation>`; `None` when
+    /// `../shared/assets/robots/panda` is not there.
     pub real: Option<Vec<String>>,
-    /// The real Panda's links penetrating obstacles, the objects or each other: what our arm
-    /// model (`data/robots/panda/panda.urdf`) decides. FIXME(arm-model): reported, not failed,
-    /// until the primitives that contain the real meshes land; then they join `real`.
-    #[serde(default)]
-    pub real_arm_model: Vec<String>,
     /// Seconds the checks took.
     pub seconds: f64,
 }
@@ -70,7 +65,6 @@ pub fn check_dir(
         samples: 0,
         ours: Vec::new(),
         real: real.map(|_| Vec::new()),
-        real_arm_model: Vec::new(),
         seconds: 0.0,
     };
     let mut files: Vec<(usize, std::path::PathBuf)> = std::fs::read_dir(dir)
@@ -99,14 +93,7 @@ pub fn check_dir(
         res.ours.extend(report.violations.iter().map(|v| format!("case {case}: {v}")));
         if let (Some(robot), Some(found)) = (real, res.real.as_mut()) {
             let report = check_plan_report(&text, robot, scene, object, &cfg);
-            for v in &report.violations {
-                let line = format!("case {case}: {v}");
-                if v.is_robot_penetration() {
-                    res.real_arm_model.push(line);
-                } else {
-                    found.push(line);
-                }
-            }
+            found.extend(report.violations.iter().map(|v| format!("case {case}: {v}")));
         }
     }
     res.seconds = started.elapsed().as_secs_f64();

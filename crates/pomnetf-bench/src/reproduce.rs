@@ -327,9 +327,6 @@ pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
                     );
                     let dir = plans_dir(&opts.out_dir, &scene, method);
                     let check = check_dir(&dir, &scene, &objects, &cases.queries, real.as_ref())?;
-                    for v in &check.real_arm_model {
-                        eprintln!("  the real Panda's meshes (arm model, reported): {v}");
-                    }
                     if !check.passed() {
                         failed_checks.push(format!("{} {}", scene.name, method.name()));
                     }

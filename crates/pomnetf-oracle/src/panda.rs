@@ -182,16 +182,14 @@ pub fn check_solved_allowing(
     known: &dyn Fn(&Violation) -> bool,
 ) -> f64 {
     let seconds = assert_valid(what, plan_json, scene, object, cfg, known);
-    // FIXME(arm-model): the penetrations of the real Panda's links are printed, not asserted,
-    // until our primitive shapes contain its meshes; every other violation is asserted.
+    // The real Panda's meshes, its links' penetrations included: our shapes hold them by 5 mm.
     let real: Vec<Violation> = report_real(what, plan_json, scene, object, cfg)
         .into_iter()
-        .filter(|v| !known(v) && !v.is_robot_penetration())
+        .filter(|v| !known(v))
         .collect();
     assert!(
         real.is_empty(),
-        "{what}: the oracle finds {} violations with the real Panda that its meshes do not \
-         explain:\n{}",
+        "{what}: the oracle finds {} violations with the real Panda:\n{}",
         real.len(),
         list(&real)
     );
