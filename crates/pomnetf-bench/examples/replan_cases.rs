@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use pomnetf_bench::reproduce::CaseFile;
 use pomnetf_field::eval::FieldEvaluator;
+use pomnetf_geometry::placement::{RestConfig, Rests};
 use pomnetf_geometry::{Object, Scene};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
@@ -66,15 +67,21 @@ fn main() -> anyhow::Result<()> {
         Ok(v) => v.trim().parse().with_context(|| format!("REPLAN_TIME_LIMIT={v}: not seconds"))?,
         Err(_) => 5.0,
     };
+    // The objects' stable rests computed once, as the reproduce run gives them its problems.
+    let rests: Vec<Option<Rests>> =
+        objects.iter().map(|o| Rests::new(o, &RestConfig::default()).ok()).collect();
     let (mut n, mut solved, mut total_s) = (0, 0, 0.0);
     for (i, q) in cases.queries.iter().enumerate() {
         if only.as_ref().is_some_and(|o| !o.contains(&i)) {
             continue;
         }
-        let problem =
+        let mut problem =
             Problem::new(&scene, &objects[q.object], &robot, &grasps[q.object], q.start, q.goal)?
                 .with_reachability(&reach)
                 .with_limits(Limits { time_s })?;
+        if let Some(r) = &rests[q.object] {
+            problem = problem.with_rests(r);
+        }
         let outcome = planners[q.object].plan(&problem)?;
         let stats = outcome.stats();
         let o = &stats.omanip;

@@ -365,6 +365,18 @@ impl OracleRobot {
         self.hand[link]
     }
 
+    /// True for a finger: a link moved by a finger joint (or fixed below one).
+    pub fn is_finger(&self, link: usize) -> bool {
+        let mut at = Some(link);
+        while let Some(l) = at {
+            match &self.links[l].joint {
+                Some(j) if j.motion != Motion::Fixed => return j.role == Role::Finger,
+                _ => at = self.links[l].parent,
+            }
+        }
+        false
+    }
+
     /// True for the links no joint moves (the base and what is fixed to it).
     pub fn is_base(&self, link: usize) -> bool {
         self.base_body[link]

@@ -140,7 +140,8 @@ pub struct OManipConfig {
     pub clearance_splits: usize,
     /// How far the object is lifted off a stable rest (and lowered onto one) along the
     /// support's normal before the path function takes over, m (see [`crate::rest`]); 0 lets
-    /// the path function start at the rest itself. Default: 0.03.
+    /// the path function start at the rest itself. Default: 0.06 (of 0, 0.03, 0.06 and 0.09,
+    /// the most cases solved on the quick profile: docs/field-tuning.md).
     pub lift_height: Real,
     /// Largest translation between IK waypoints along the object path, m. Default: 0.01.
     pub waypoint_translation: Real,
@@ -210,7 +211,7 @@ impl Default for OManipConfig {
             split_on_path: true,
             split_backoff: 3,
             clearance_splits: 3,
-            lift_height: 0.03,
+            lift_height: 0.06,
             waypoint_translation: 0.01,
             waypoint_rotation: 0.05,
             max_joint_step: 0.3,

@@ -170,7 +170,7 @@ fn a_box_turned_over_is_solved_through_decouple_with_a_regrasp_on_the_table() {
         let rest = rests.rest_of(&f.scene, &f.object, &r.pose);
         assert!(rest.is_ok(), "regrasp at {:?}: {rest:?}", r.pose);
     }
-    // The path leaves the start by a straight lift of 3 cm and reaches the goal by a straight
+    // The path leaves the start by a straight lift of 6 cm and reaches the goal by a straight
     // lowering: up to 2 cm above each end the object keeps its position and orientation (the
     // smoothed motion may round the corner at the lifted pose).
     assert_eq!((p.object_path[0], *p.object_path.last().unwrap()), (start, goal));
@@ -180,7 +180,8 @@ fn a_box_turned_over_is_solved_through_decouple_with_a_regrasp_on_the_table() {
         let lift = path.iter().take_while(|q| q.z - end.z < 0.02).count();
         assert!(lift >= 2 && lift < path.len(), "{lift}: {:?}", &path[..5]);
         for q in &path[..=lift] {
-            assert!(q.x == end.x && q.y == end.y && q.rotation_angle(&end) < 1e-12, "{q:?}");
+            let moved = (q.x - end.x).abs().max((q.y - end.y).abs());
+            assert!(moved < 1e-12 && q.rotation_angle(&end) < 1e-12, "{q:?}");
         }
     }
 }
