@@ -119,6 +119,10 @@ fn the_fingers_open_by_half_the_width_each_along_the_hand_y_axis() {
     assert!(robot.is_hand(robot.link_index("panda_leftfinger").unwrap()));
     assert!(robot.is_hand(robot.link_index("panda_hand").unwrap()));
     assert!(!robot.is_hand(robot.link_index("panda_link7").unwrap()));
+    // The fingers (both, the mimic one included) are the links the finger joints move.
+    let finger = |name: &str| robot.is_finger(robot.link_index(name).unwrap());
+    assert!(finger("panda_leftfinger") && finger("panda_rightfinger"));
+    assert!(!finger("panda_hand") && !finger("panda_hand_tcp") && !finger("panda_link7"));
 }
 
 #[test]
