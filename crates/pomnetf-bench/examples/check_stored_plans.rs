@@ -26,7 +26,7 @@ fn main() -> anyhow::Result<()> {
     folders.sort();
     for folder in folders {
         let name = folder.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
-        let Some(scene_name) = ["tabletop", "u_tunnel", "cabinet"]
+        let Some(scene_name) = pomnetf_geometry::scene::BUILTIN_SCENES
             .into_iter()
             .find(|s| name.starts_with(&format!("{s}-")))
         else {
