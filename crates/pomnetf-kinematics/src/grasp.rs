@@ -24,7 +24,8 @@
 //! `data/robots/panda/panda.urdf`) in the object frame. In the tool frame, z is the approach
 //! direction (out of the palm, toward the object), y is the axis along which the fingers close,
 //! and the origin lies between the fingertip pads. The two contacts lie on the tool y axis, at
-//! `-width / 2` and `+width / 2`.
+//! `-span / 2` and `+span / 2` ([`Grasp::span`], their distance); the fingers hold the object
+//! at the grasp's `width`, their first touch closing (step 4).
 //!
 //! # The sampler
 //!
@@ -35,20 +36,26 @@
 //!    object within the hand's reach (crossings of the surface mesh; faces inside other parts
 //!    are ignored) is an opposite contact q: the first is the far side of the wall at p, later
 //!    ones the far sides of what lies beyond a gap (across a cup, not only through its wall).
-//!    A pair is kept when its width is at most `max_opening - width_margin` and the grasp axis
-//!    lies inside the Coulomb friction cone (half-angle atan(mu)) at both contacts.
+//!    A pair is kept when its distance (the span) is at most `max_opening - width_margin` and
+//!    the grasp axis lies inside the Coulomb friction cone (half-angle atan(mu)) at both contacts.
 //! 3. `n_rotations` approach directions about the grasp axis, evenly spaced from a seeded phase.
 //!    The hand is placed with its tool frame at the contacts' midpoint, fingers open to
-//!    width + `clearance` (at most `max_opening`), and kept when the palm misses both the
+//!    span + `clearance` (at most `max_opening`), and kept when the palm misses both the
 //!    object's collision shapes and its surface mesh, and the fingers miss the collision
 //!    shapes. Where the fingers meet the collision shapes (convex pieces are often thicker than
 //!    a cup's wall), wider openings are tried, in steps of half the clearance, as long as what
-//!    each finger sweeps closing back to width + clearance misses the surface mesh: the fingers
+//!    each finger sweeps closing back to span + clearance misses the surface mesh: the fingers
 //!    close on the contacts, not on something in front of them.
-//! 4. Score = (1 - `com_weight`) * antipodality + `com_weight` * centrality, both in [0, 1]:
+//! 4. The grasp's width, the opening at which the hand holds the object, is the fingers' first
+//!    touch closing from that opening: the narrowest opening whose sweep misses both the
+//!    collision shapes and the surface mesh, by bisection. Pads flat on the contacts stop at
+//!    their distance; a pad whose edge meets a rounded wall first (a bottle's body, within the
+//!    friction cone) stops there, as a real gripper closing under force does, and no finger
+//!    lies inside the object it carries.
+//! 5. Score = (1 - `com_weight`) * antipodality + `com_weight` * centrality, both in [0, 1]:
 //!    antipodality is 1 - (the larger contact angle) / atan(mu), centrality is
 //!    1 - (distance of the grasp center to [`center_of_mass`]) / (half the bounding-box diagonal).
-//! 5. Sorted best first; a grasp within `dedup_distance` and `dedup_angle` of a better one (also
+//! 6. Sorted best first; a grasp within `dedup_distance` and `dedup_angle` of a better one (also
 //!    after the hand's 180-degree symmetry about its approach axis) is dropped.
 //!
 //! Randomness is drawn up front, one record per surface point, and the candidates are evaluated
@@ -183,11 +190,13 @@ pub struct GraspConfig {
     /// the friction cone's half-angle is atan(mu). Dimensionless, default 0.5 (26.6 degrees).
     pub friction: Real,
     /// How much wider than the grasp the fingers open before closing, meters: the hand is
-    /// checked for collisions with the fingers open to width + clearance (half of it on each
-    /// side), at most to the gripper's `max_opening`, or wider in steps of half this where the
-    /// collision shapes need it (see the [module docs](self)). Default 0.01.
+    /// checked for collisions with the fingers open to the contacts' distance + clearance
+    /// (half of it on each side), at most to the gripper's `max_opening`, or wider in steps of
+    /// half this where the collision shapes need it (see the [module docs](self)).
+    /// Default 0.01.
     pub clearance: Real,
-    /// A grasp is at most the gripper's `max_opening` less this wide, meters. Default 0.003.
+    /// A grasp's contacts are at most the gripper's `max_opening` less this apart, meters.
+    /// Default 0.003.
     pub width_margin: Real,
     /// Weight of the centrality term in the score; antipodality gets 1 - this. In [0, 1],
     /// default 0.5.
@@ -219,10 +228,16 @@ impl Default for GraspConfig {
 pub struct Grasp {
     /// The hand's tool (tcp) pose in the object frame; its origin is the contacts' midpoint.
     pub obj_from_grasp: Isometry3<Real>,
-    /// Distance between the two contacts, meters.
+    /// Finger opening at which the hand holds the object, meters: where the fingers, closing
+    /// from `opening`, first touch the object's collision shapes or surface mesh (within
+    /// [`TOUCH_RESOLUTION`] above it). The contacts' distance where the pads lie flat on the
+    /// surface there; wider where a pad's edge meets a rounded or sloped wall first, so that
+    /// no finger lies inside the object it holds. Never below the contacts' distance
+    /// ([`Grasp::span`]), never above `opening`.
     pub width: Real,
-    /// Finger opening at which the hand was checked collision-free, meters: width + clearance
-    /// (at most the gripper's `max_opening`), or wider where the collision shapes needed it.
+    /// Finger opening at which the hand was checked collision-free, meters: the contacts'
+    /// distance + clearance (at most the gripper's `max_opening`), or wider where the
+    /// collision shapes needed it.
     pub opening: Real,
     /// Stability score in [0, 1], higher is better (see the [module docs](self)).
     pub score: Real,
@@ -233,6 +248,14 @@ pub struct Grasp {
     pub contact_angles: [Real; 2],
     /// Distance from the grasp center to [`center_of_mass`], meters.
     pub com_distance: Real,
+}
+
+impl Grasp {
+    /// Distance between the two contacts, meters: the object's extent along the closing axis
+    /// between the rays' surface points (at most `width`).
+    pub fn span(&self) -> Real {
+        (self.contacts[1] - self.contacts[0]).norm()
+    }
 }
 
 impl Gripper {
@@ -299,14 +322,17 @@ struct Draw {
 const MIN_WIDTH: Real = 5e-4;
 
 /// The clearance the hand's boxes keep from the object's collision shapes and its surface at
-/// a grasp's opening (and what the fingers sweep closing), meters: a finger flush with another part's face (a clamp's thicker pivot beside the
-/// jaw it closes on) is refused.
+/// a grasp's opening (and what the fingers sweep closing), meters: a finger flush with another
+/// part's face (a clamp's thicker pivot beside the jaw it closes on) is refused.
 pub const SHAPE_CLEARANCE: Real = 5e-4;
+
+/// How close above the first touch a grasp's `width` is, meters: the bisection's resolution.
+pub const TOUCH_RESOLUTION: Real = 5e-5;
 
 /// Below this many surface points the candidates are evaluated on the calling thread.
 const PAR_MIN_POINTS: usize = 32;
 
-/// The sampler's steps 2-5 on pre-drawn random numbers.
+/// The sampler's steps 2-6 on pre-drawn random numbers.
 fn sample_from_draws(
     object: &Object,
     gripper: &Gripper,
@@ -376,13 +402,13 @@ impl Context<'_> {
         phase: Real,
         out: &mut Vec<Grasp>,
     ) {
-        let width = (q - p).norm();
-        if !(MIN_WIDTH..=self.max_width).contains(&width) {
+        let span = (q - p).norm();
+        if !(MIN_WIDTH..=self.max_width).contains(&span) {
             return;
         }
         // The finger at p pushes along +axis, the one at q along -axis; each force must lie in
         // the friction cone about the inward normal there.
-        let axis = (q - p) / width;
+        let axis = (q - p) / span;
         let contact_angles = [angle_between(&axis, &-n1), angle_between(&-axis, &-n2)];
         if contact_angles.iter().any(|&a| a.is_nan() || a > self.cone) {
             return;
@@ -398,12 +424,12 @@ impl Context<'_> {
         let w = self.cfg.com_weight;
         let score = (1.0 - w) * antipodality + w * centrality;
 
-        // Openings to try, narrowest first: width + clearance, then wider in steps of half the
+        // Openings to try, narrowest first: span + clearance, then wider in steps of half the
         // clearance up to the gripper's opening, so that fingers closing on a thin wall can clear
         // collision shapes that are thicker than the surface (convex pieces around a cup's wall).
-        // What a finger sweeps closing to width + clearance must miss the surface mesh: the
+        // What a finger sweeps closing to span + clearance must miss the surface mesh: the
         // fingers close on the contacts, not on something in front of them.
-        let min_opening = (width + self.cfg.clearance).min(self.gripper.max_opening);
+        let min_opening = (span + self.cfg.clearance).min(self.gripper.max_opening);
         let step = (self.cfg.clearance / 2.0).max(1e-3);
         let n_openings = 1 + ((self.gripper.max_opening - min_opening) / step).ceil() as usize;
         let openings =
@@ -440,6 +466,7 @@ impl Context<'_> {
                 }
             }
             let Some(opening) = found else { continue };
+            let width = self.first_touch(&obj_from_grasp, span, opening);
             out.push(Grasp {
                 obj_from_grasp,
                 width,
@@ -450,6 +477,38 @@ impl Context<'_> {
                 com_distance,
             });
         }
+    }
+
+    /// The opening at which the fingers, closing from `opening` with the tool frame at
+    /// `obj_from_grasp`, first touch the object (its collision shapes or its surface mesh):
+    /// the narrowest opening whose sweep from `opening` misses both, found by bisection to
+    /// [`TOUCH_RESOLUTION`] from the side that misses; `span` (the contacts' distance) where
+    /// the pads meet nothing before the contacts. A pad flat on the contacts stops there; one
+    /// over a rounded or sloped wall stops where its edge meets the wall, not inside it.
+    fn first_touch(&self, obj_from_grasp: &Isometry3<Real>, span: Real, opening: Real) -> Real {
+        let touches = |to: Real| {
+            self.gripper.finger_sweeps(opening, to).iter().any(|sweep| {
+                let at = obj_from_grasp * sweep.0;
+                let meets = |shape: &dyn parry3d_f64::shape::Shape| {
+                    intersection_test(&at, &sweep.1, &Isometry3::identity(), shape).unwrap_or(true)
+                };
+                meets(self.object.collision().as_ref()) || meets(self.surface.mesh())
+            })
+        };
+        if !touches(span) {
+            return span;
+        }
+        // touches(lo), !touches(hi): the fingers at `opening` miss the grown checks above.
+        let (mut lo, mut hi) = (span, opening);
+        while hi - lo > TOUCH_RESOLUTION {
+            let mid = (lo + hi) / 2.0;
+            if touches(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        hi
     }
 
     /// Whether a box of the hand, `(tcp_from_box, box)`, with the tool frame at

@@ -12,10 +12,10 @@
 //!    consecutive configurations interpolated linearly, at most `max_joint_step` per joint
 //!    between samples; at every sample every link shape against every obstacle piece, the
 //!    object (at `world_from_tool * inverse(obj_from_grasp)`) against every obstacle piece
-//!    and every link (the palm may press `contact_tolerance` into it, the fingers
-//!    `grasp_contact_tolerance`), and the
-//!    self-collision pairs of the robot. At every waypoint the object where the hand holds it
-//!    is within `hand_translation` / `hand_rotation` of the segment's stated object pose.
+//!    and every link (the hand, palm and fingers, may press `contact_tolerance` into it; the
+//!    grasp's width is the fingers' first touch), and the self-collision pairs of the robot.
+//!    At every waypoint the object where the hand holds it is within `hand_translation` /
+//!    `hand_rotation` of the segment's stated object pose.
 //!    Where a segment starts (ends) with the object at rest (the rest rule at its first (last)
 //!    stated pose), the object may press `contact_tolerance` into the obstacles between its
 //!    first two (last two) waypoints, where it is picked up (set down).
@@ -29,8 +29,7 @@
 //!    regrasp's `opening` where the plan states one, else a straight line from the one grasp's
 //!    opening to the other's); at every sample the robot against the obstacles and itself,
 //!    and against the object resting at the regrasp pose (the hand may press
-//!    `contact_tolerance` into it, the fingers `grasp_contact_tolerance` at the transit's
-//!    first and last waypoints, the other links not at all).
+//!    `contact_tolerance` into it, the other links not at all).
 //!
 //! Penetration below `touch_tolerance` counts as touching, not as a collision, everywhere;
 //! the links no joint moves (the base) stand on an obstacle and may press `contact_tolerance`
@@ -62,15 +61,6 @@ pub struct OracleConfig {
     /// Penetration allowed where contact is expected (the hand on the object it holds or lets
     /// go, the resting object on its support), m. Default: 0.001.
     pub contact_tolerance: f64,
-    /// Penetration allowed for a finger in the object it carries, or closes on or lets go of
-    /// at a transit's ends (the fingers at the grasp's width), m. Default: 0.0035.
-    /// FIXME(grasps): the grasp model puts the pads on the contacts its rays found, and the
-    /// stated width is the distance between those; where the surface under a pad is not
-    /// parallel to it (a rounded or sloped wall, within the friction cone) the pad's edge
-    /// lies inside the object at that width, where a real gripper stops at first touch. On
-    /// the quick run's plans at 4322239: up to 1.57 mm with the real fingers, 3.05 mm with
-    /// ours (5 mm wider); until the sampler states the width at first touch.
-    pub grasp_contact_tolerance: f64,
     /// Penetration below which two shapes only touch, m. Default: 1e-6.
     pub touch_tolerance: f64,
     /// Largest distance between the object where the hand holds it and the segment's object
@@ -106,7 +96,6 @@ impl Default for OracleConfig {
             max_joint_step: 0.005,
             max_finger_step: 0.001,
             contact_tolerance: 1e-3,
-            grasp_contact_tolerance: 3.5e-3,
             touch_tolerance: 1e-6,
             hand_translation: 2e-3,
             hand_rotation: 0.02,
@@ -642,15 +631,8 @@ impl Checker<'_> {
             ObjectState::Carried { .. } => CARRIED,
             ObjectState::Resting(_) => RESTING,
         };
-        // Where the fingers are on the object: while it is carried, and at a transit's ends
-        // (the hand at the grasp it lets go of or takes).
-        let last_waypoint = samples.iter().map(|s| s.at.waypoint).max().unwrap_or(0);
-        let carried = matches!(object, ObjectState::Carried { .. });
         for sample in samples {
             self.report.samples += 1;
-            let gripping = carried
-                || (sample.at.s == 0.0
-                    && (sample.at.waypoint == 0 || sample.at.waypoint == last_waypoint));
             robot.fk_into(&sample.q, sample.width, &mut frames);
             links.clear();
             for (l, frame) in frames.iter().enumerate() {
@@ -707,16 +689,10 @@ impl Checker<'_> {
                     }
                 }
             }
-            // The robot against the object: the hand may press into it, the fingers by the
-            // grasp model's pad error, no other link.
+            // The robot against the object: the hand may press into it, no other link.
             for (l, a) in &links {
-                let allowed = if gripping && robot.is_finger(*l) {
-                    cfg.grasp_contact_tolerance.max(cfg.contact_tolerance)
-                } else if robot.is_hand(*l) {
-                    cfg.contact_tolerance
-                } else {
-                    cfg.touch_tolerance
-                };
+                let allowed =
+                    if robot.is_hand(*l) { cfg.contact_tolerance } else { cfg.touch_tolerance };
                 for b in &obj {
                     tests += 1;
                     if let Some(d) =

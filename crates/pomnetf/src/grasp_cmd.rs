@@ -136,6 +136,7 @@ fn grasp_json((rank, grasp): (usize, &Grasp)) -> Value {
         "quaternion_wxyz": [q.w, q.i, q.j, q.k],
         "rpy": [pose.roll, pose.pitch, pose.yaw],
         "width": grasp.width,
+        "span": grasp.span(),
         "opening": grasp.opening,
         "score": grasp.score,
         "contacts": [point(&grasp.contacts[0]), point(&grasp.contacts[1])],

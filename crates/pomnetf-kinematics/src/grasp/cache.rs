@@ -15,7 +15,7 @@ use crate::error::{Error, Result};
 const SCHEMA: u32 = 1;
 
 /// Bumped whenever the sampler's algorithm changes what it returns, so that old files go stale.
-const SAMPLER_VERSION: u32 = 1;
+const SAMPLER_VERSION: u32 = 2;
 
 /// Grasps from [`cached_grasps`](super::cached_grasps), and what happened to the cache file.
 #[derive(Debug, Clone)]

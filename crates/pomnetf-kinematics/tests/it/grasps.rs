@@ -76,8 +76,9 @@ fn check_valid(object: &Object, grasps: &[Grasp]) {
         let iso = grasp.obj_from_grasp;
         let center = Point3::from(iso.translation.vector);
         let y = iso.rotation * Vector3::y();
-        assert!(grasp.width <= 0.08 - cfg.width_margin + 1e-12, "{at}: too wide");
-        let min_opening = (grasp.width + cfg.clearance).min(0.08);
+        let span = (grasp.contacts[1] - grasp.contacts[0]).norm();
+        assert!(span <= 0.08 - cfg.width_margin + 1e-12, "{at}: too wide");
+        let min_opening = (span + cfg.clearance).min(0.08);
         assert!(grasp.opening >= min_opening - 1e-12 && grasp.opening <= 0.08 + 1e-12, "{at}");
         for (side, sign) in [(0, -1.0), (1, 1.0)] {
             let face = center + y * (sign * grasp.opening / 2.0);
@@ -85,7 +86,7 @@ fn check_valid(object: &Object, grasps: &[Grasp]) {
             let (t, tri) = first_hit(&triangles, &face, &dir).unwrap_or_else(|| panic!("{at}"));
             let hit = face + dir * t;
             assert!((hit - grasp.contacts[side]).norm() < 1e-6, "{at}: contact {side} at {hit}");
-            let expected = (grasp.opening - grasp.width) / 2.0;
+            let expected = (grasp.opening - span) / 2.0;
             assert!((t - expected).abs() < 1e-6, "{at}: contact {side} off center");
             let n = (tri[1] - tri[0]).cross(&(tri[2] - tri[0])).normalize() * outward;
             // The finger pushes along `dir`; the inward normal is -n.
@@ -118,7 +119,64 @@ fn check_valid(object: &Object, grasps: &[Grasp]) {
                 assert!(d > 0.0, "{at}: box {b} touches part {p}");
             }
         }
+        // The fingers hold the object at first touch: at the grasp's width they are at most
+        // 0.1 mm inside it (surface mesh or collision parts), and 0.1 mm narrower they are in
+        // it (unless the width is the contacts' distance, where the pads lie on the contacts).
+        assert!(grasp.width >= span - 1e-12 && grasp.width <= grasp.opening + 1e-12, "{at}");
+        let depth = |opening: Real| finger_depth(object, &triangles, &iso, opening);
+        let inside = depth(grasp.width);
+        assert!(inside <= 1e-4, "{at}: fingers {:.3} mm inside at the width", inside * 1e3);
+        if grasp.width > span + 1e-4 {
+            assert!(depth(grasp.width - 1e-4) > 0.0, "{at}: the fingers touch nothing at width");
+        }
     }
+}
+
+/// How deep the Panda's finger boxes at `opening` reach into the object, meters (0 when they
+/// miss it): the deepest of the surface mesh's triangles (by the separating-axis test on the
+/// boxes shrunk along y: the largest shrink that still meets) and the collision parts (parry's
+/// contact query).
+fn finger_depth(
+    object: &Object,
+    triangles: &[[Point3<Real>; 3]],
+    obj_from_grasp: &Isometry3<Real>,
+    opening: Real,
+) -> Real {
+    let mut deepest: Real = 0.0;
+    for (center_in_tcp, half) in &panda_boxes(opening)[1..] {
+        let obj_from_box = obj_from_grasp * Isometry3::from(*center_in_tcp);
+        let box_from_obj = obj_from_box.inverse();
+        // The inner face moved outward by `d` still meets a triangle: depth at least d.
+        let toward_center = -center_in_tcp.y.signum();
+        let meets_at = |d: Real| {
+            let shrunk = Vector3::new(half.x, half.y - d / 2.0, half.z);
+            let shift = Isometry3::translation(0.0, -toward_center * d / 2.0, 0.0);
+            triangles.iter().any(|tri| {
+                triangle_meets_box(&tri.map(|p| shift.inverse() * (box_from_obj * p)), &shrunk)
+            })
+        };
+        if meets_at(1e-9) {
+            let (mut lo, mut hi) = (1e-9, 2.0 * half.y - 1e-6);
+            if meets_at(hi) {
+                lo = hi;
+            }
+            while hi - lo > 1e-6 {
+                let mid = (lo + hi) / 2.0;
+                if meets_at(mid) { lo = mid } else { hi = mid }
+            }
+            deepest = deepest.max(lo);
+        }
+        let cuboid = Cuboid::new(*half);
+        for (obj_from_part, part) in object.parts() {
+            if let Some(c) =
+                parry3d_f64::query::contact(&obj_from_box, &cuboid, obj_from_part, &**part, 0.0)
+                    .unwrap()
+            {
+                deepest = deepest.max(-c.dist);
+            }
+        }
+    }
+    deepest
 }
 
 fn signed_volume(triangles: &[[Point3<Real>; 3]]) -> Real {
@@ -216,7 +274,9 @@ fn a_box_is_grasped_across_its_narrow_faces() {
     let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
     assert!(grasps.len() >= 10, "{} grasps", grasps.len());
     for g in &grasps {
-        assert!((g.width - 0.04).abs() < 1e-9, "{g:?}");
+        // Flat pads on flat faces: held at the contacts' distance, to the bisection's 0.05 mm.
+        assert!((g.span() - 0.04).abs() < 1e-9, "{g:?}");
+        assert!((0.04 - 1e-12..=0.04 + grasp::TOUCH_RESOLUTION).contains(&g.width), "{g:?}");
         let y = g.obj_from_grasp.rotation * Vector3::y();
         assert!(y.x.abs() > 1.0 - 1e-9, "closing along x: {y}");
         assert!(g.contact_angles.iter().all(|&a| a < 1e-6), "{g:?}");
@@ -333,7 +393,7 @@ fn transforms_compose() {
     let again = grasp::obj_from_grasp(&world_from_obj, &world_from_hand);
     assert!((again.translation.vector - g.obj_from_grasp.translation.vector).norm() < 1e-12);
     // The contacts sit on the tool's y axis, -y first.
-    let c0 = world_from_hand * Point3::new(0.0, -g.width / 2.0, 0.0);
+    let c0 = world_from_hand * Point3::new(0.0, -g.span() / 2.0, 0.0);
     assert!((c0 - world_from_obj * g.contacts[0]).norm() < 1e-12);
 }
 
@@ -401,20 +461,33 @@ fn the_grasps_of_every_builtin_object_pass_the_independent_checks() {
     let objects = pomnetf_geometry::object::builtin_objects(None).unwrap();
     assert_eq!(objects.len(), 50);
     let (gripper, cfg) = (Gripper::panda(), GraspConfig::default());
-    let counts: Vec<(String, usize)> = objects
+    let counts: Vec<(String, usize, usize, Real)> = objects
         .par_iter()
         .map(|object| {
             let grasps = sample_grasps_seeded(object, &gripper, &cfg, 0);
             check_valid(object, &grasps);
-            (object.name.clone(), grasps.len())
+            // Held wider than the contacts' distance: a pad's edge touched first.
+            let wider: Vec<Real> =
+                grasps.iter().map(|g| g.width - g.span()).filter(|&d| d > 1e-4).collect();
+            let widest = wider.iter().copied().fold(0.0, Real::max);
+            (object.name.clone(), grasps.len(), wider.len(), widest)
         })
         .collect();
     let total: usize = counts.iter().map(|c| c.1).sum();
     let none: Vec<&str> = counts.iter().filter(|c| c.1 == 0).map(|c| c.0.as_str()).collect();
+    let wider: usize = counts.iter().map(|c| c.2).sum();
+    let widest = counts.iter().max_by(|a, b| a.3.total_cmp(&b.3)).unwrap();
     eprintln!(
-        "{total} grasps of {} built-in objects checked; without grasps: {none:?}",
-        counts.len()
+        "{total} grasps of {} built-in objects checked; without grasps: {none:?}; {wider} held \
+         wider than their contacts' distance (first touch at a pad's edge), by up to {:.2} mm \
+         ({})",
+        counts.len(),
+        widest.3 * 1e3,
+        widest.0
     );
+    // Rounded walls under the pads (bottles, cans, fruit) are touched first by a pad's edge:
+    // the first-touch check of `check_valid` is exercised.
+    assert!(wider > 1000, "{wider} grasps held wider than their span");
     // Wider than the hand's 8 cm everywhere (a 10.2 cm can, a 9 cm cube, 12.7 and 9.5 cm
     // balls): no grasp, which the benchmark reports as `no-grasps`.
     assert_eq!(

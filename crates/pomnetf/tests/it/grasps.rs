@@ -19,8 +19,11 @@ fn grasps_prints_the_best_n_as_poses_in_the_object_frame() {
     let scores: Vec<f64> = grasps.iter().map(|g| g["score"].as_f64().unwrap()).collect();
     assert!(scores.windows(2).all(|w| w[0] >= w[1]), "best first: {scores:?}");
     for g in grasps {
-        // The sugar box is 0.0491 m deep, the only side under the 0.08 m opening.
-        assert!((g["width"].as_f64().unwrap() - 0.0491).abs() < 1e-6, "{g}");
+        // The sugar box is 0.0491 m deep, the only side under the 0.08 m opening: the contacts
+        // are that far apart, and the flat pads hold it there (the first touch, found to 0.05 mm).
+        assert!((g["span"].as_f64().unwrap() - 0.0491).abs() < 1e-6, "{g}");
+        let width = g["width"].as_f64().unwrap();
+        assert!((0.0491 - 1e-6..=0.0491 + 5e-5 + 1e-6).contains(&width), "{g}");
         let q = numbers(&g["quaternion_wxyz"]);
         assert!((q.iter().map(|c| c * c).sum::<f64>() - 1.0).abs() < 1e-9);
         // rpy (R = Rz(yaw) Ry(pitch) Rx(roll)) and the quaternion are the same rotation.
