@@ -12,7 +12,7 @@ use serde::Deserialize;
 
 use crate::error::{Error, Result};
 use crate::math::{Isometry3, Point3, Real, Translation3, UnitQuaternion, Vector3};
-use crate::scene::{Obstacle, ObstacleKind, Scene, SpeedConstants, Support};
+use crate::scene::{Obstacle, ObstacleKind, Region, Scene, SpeedConstants, Support};
 use crate::shape::Primitive;
 
 /// The schema version this build reads and writes.
@@ -32,6 +32,25 @@ struct SceneFile {
     supports: Vec<SupportFile>,
     #[serde(default)]
     obstacles: Vec<ShapeFile>,
+    #[serde(default)]
+    regions: Vec<RegionFile>,
+    #[serde(default)]
+    crossings: Vec<CrossingFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RegionFile {
+    name: String,
+    support: String,
+    min: Option<[Real; 2]>,
+    max: Option<[Real; 2]>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CrossingFile {
+    between: [String; 2],
 }
 
 #[derive(Debug, Deserialize)]
@@ -539,6 +558,7 @@ pub(crate) fn parse_scene(text: &str, source: &Path, dir: &Path) -> Result<Scene
             ));
         }
     }
+    let (regions, crossings) = parse_regions(source, &file, &supports)?;
     Ok(Scene::new(
         file.name,
         file.description,
@@ -548,7 +568,100 @@ pub(crate) fn parse_scene(text: &str, source: &Path, dir: &Path) -> Result<Scene
         supports,
         speed,
         obstacles,
-    ))
+    )
+    .with_regions(regions, crossings))
+}
+
+/// The `[[regions]]` and `[[crossings]]` of a scene file, checked against its supports.
+fn parse_regions(
+    source: &Path,
+    file: &SceneFile,
+    supports: &[Support],
+) -> Result<(Vec<Region>, Vec<[usize; 2]>)> {
+    let mut regions: Vec<Region> = Vec::new();
+    for (i, r) in file.regions.iter().enumerate() {
+        let at = format!("regions[{i}]");
+        if regions.iter().any(|other| other.name == r.name) {
+            return Err(Error::invalid(
+                source,
+                format!("{at}.name"),
+                format!("\"{}\"", r.name),
+                "names must be unique",
+            ));
+        }
+        let Some(support) = supports.iter().position(|s| s.name == r.support) else {
+            let known: Vec<&str> = supports.iter().map(|s| s.name.as_str()).collect();
+            return Err(Error::invalid(
+                source,
+                format!("{at}.support"),
+                format!("\"{}\"", r.support),
+                format!("names no support of the scene (supports: {})", known.join(", ")),
+            ));
+        };
+        // The support's rectangle, as world x, y bounds.
+        let s = &supports[support];
+        let (mut lo, mut hi) = ([Real::INFINITY; 2], [Real::NEG_INFINITY; 2]);
+        for [x, y] in [[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]] {
+            let corner =
+                s.world_from_support * Point3::new(x * s.size[0] / 2.0, y * s.size[1] / 2.0, 0.0);
+            for k in 0..2 {
+                lo[k] = lo[k].min(corner[k]);
+                hi[k] = hi[k].max(corner[k]);
+            }
+        }
+        let min = r.min.unwrap_or(lo);
+        let max = r.max.unwrap_or(hi);
+        check_finite(source, &format!("{at}.min"), &min)?;
+        check_finite(source, &format!("{at}.max"), &max)?;
+        for k in 0..2 {
+            if max[k] <= min[k] {
+                return Err(Error::invalid(
+                    source,
+                    format!("{at}.max[{k}]"),
+                    max[k],
+                    format!("must exceed {at}.min[{k}] = {}", min[k]),
+                ));
+            }
+            if max[k] <= lo[k] || min[k] >= hi[k] {
+                return Err(Error::invalid(
+                    source,
+                    format!("{at}.min"),
+                    format!("{min:?} to {max:?}"),
+                    format!(
+                        "the region lies off its support `{}` (world x, y from {lo:?} to {hi:?})",
+                        s.name
+                    ),
+                ));
+            }
+        }
+        regions.push(Region { name: r.name.clone(), support, min, max });
+    }
+    let mut crossings = Vec::new();
+    for (i, c) in file.crossings.iter().enumerate() {
+        let mut pair = [0; 2];
+        for (k, name) in c.between.iter().enumerate() {
+            let Some(r) = regions.iter().position(|r| r.name == *name) else {
+                let known: Vec<&str> = regions.iter().map(|r| r.name.as_str()).collect();
+                return Err(Error::invalid(
+                    source,
+                    format!("crossings[{i}].between[{k}]"),
+                    format!("\"{name}\""),
+                    format!("names no region of the scene (regions: {})", known.join(", ")),
+                ));
+            };
+            pair[k] = r;
+        }
+        if pair[0] == pair[1] {
+            return Err(Error::invalid(
+                source,
+                format!("crossings[{i}].between"),
+                format!("{:?}", c.between),
+                "a crossing joins two different regions",
+            ));
+        }
+        crossings.push(pair);
+    }
+    Ok((regions, crossings))
 }
 
 /// Largest angle between world +z and the face an obstacle's `support = true` makes a support

@@ -27,6 +27,6 @@ pub use object::{CollisionModel, Object, Split};
 pub use placement::{NotARest, Placement, RestConfig, RestingFace, Rests};
 pub use pose::{POSE_DIM, Pose, PoseMetric};
 pub use reach::{ALWAYS_REACHABLE, AlwaysReachable, Reachability};
-pub use scene::{Obstacle, ObstacleKind, Scene, SpeedConstants, Support};
+pub use scene::{Obstacle, ObstacleKind, Region, Scene, SpeedConstants, Support};
 pub use shape::Primitive;
 pub use speed::SpeedSample;

@@ -421,26 +421,61 @@ impl Rests {
         rng: &mut R,
         keep: &mut dyn FnMut(&Placement) -> bool,
     ) -> Vec<Placement> {
-        let mut res = Vec::with_capacity(n);
         let areas: Vec<Real> = scene.supports.iter().map(|s| s.size[0] * s.size[1]).collect();
         let total: Real = areas.iter().sum();
-        if n == 0 || areas.is_empty() || total.is_nan() || total <= 0.0 {
-            return res;
+        if areas.is_empty() || total.is_nan() || total <= 0.0 {
+            return Vec::new();
         }
+        let mut pick = |rng: &mut R| {
+            let mut r = rng.random::<Real>() * total;
+            for (i, a) in areas.iter().enumerate() {
+                if r < *a {
+                    return i;
+                }
+                r -= a;
+            }
+            areas.len() - 1
+        };
+        self.draw(scene, object, n, rng, &mut pick, keep)
+    }
+
+    /// [`Rests::sample_where`] on one support: every draw on `support` (index into the
+    /// scene's supports), at most `n * sample_attempts` draws. Empty when there is no such
+    /// support.
+    pub fn sample_on<R: Rng + ?Sized>(
+        &self,
+        scene: &Scene,
+        object: &Object,
+        support: usize,
+        n: usize,
+        rng: &mut R,
+        keep: &mut dyn FnMut(&Placement) -> bool,
+    ) -> Vec<Placement> {
+        if support >= scene.supports.len() {
+            return Vec::new();
+        }
+        // A rest on another support (one the object overhangs onto) is not on this one.
+        let keep = &mut |p: &Placement| p.support == support && keep(p);
+        self.draw(scene, object, n, rng, &mut |_| support, keep)
+    }
+
+    /// The draws of [`Rests::sample_where`], each on the support `pick` gives.
+    fn draw<R: Rng + ?Sized>(
+        &self,
+        scene: &Scene,
+        object: &Object,
+        n: usize,
+        rng: &mut R,
+        pick: &mut dyn FnMut(&mut R) -> usize,
+        keep: &mut dyn FnMut(&Placement) -> bool,
+    ) -> Vec<Placement> {
+        let mut res = Vec::with_capacity(n);
         let attempts = n.saturating_mul(self.config.sample_attempts.max(1));
         for _ in 0..attempts {
             if res.len() == n {
                 break;
             }
-            let mut r = rng.random::<Real>() * total;
-            let mut support = areas.len() - 1;
-            for (i, a) in areas.iter().enumerate() {
-                if r < *a {
-                    support = i;
-                    break;
-                }
-                r -= a;
-            }
+            let support = pick(rng);
             let size = scene.supports[support].size;
             let xy =
                 [(rng.random::<Real>() - 0.5) * size[0], (rng.random::<Real>() - 0.5) * size[1]];

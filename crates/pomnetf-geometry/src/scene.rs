@@ -45,6 +45,14 @@ pub struct Scene {
     pub supports: Vec<Support>,
     /// The speed constants of Eq. 11.
     pub speed: SpeedConstants,
+    /// Named parts of the supports where a benchmark's pick-and-place cases start and end
+    /// (see [`Region`]); not part of [`Scene::digest`], since no distance or speed depends on
+    /// them.
+    pub regions: Vec<Region>,
+    /// Pairs of [`Scene::regions`] (indices) whose rests only the scene's structure joins: an
+    /// object carried from the one to the other must go around something (the two sides of a
+    /// block, the two bays of a U).
+    pub crossings: Vec<[usize; 2]>,
     obstacles: Vec<Obstacle>,
     bvh: Bvh,
     /// Each support at construction, with the obstacle it lies on ([`obstacle_under`]).
@@ -94,6 +102,29 @@ pub struct Support {
     pub world_from_support: Isometry3<Real>,
     /// Full side lengths along the local x and y axes, meters.
     pub size: [Real; 2],
+}
+
+/// A named part of a support: the rests on `support` whose object origin lies, in world x and
+/// y, within `min` and `max` (a side of a block on a table, a bay of a tunnel).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Region {
+    /// The region's name, unique in its scene.
+    pub name: String,
+    /// Index into [`Scene::supports`].
+    pub support: usize,
+    /// Lower world x, y bounds of the object's origin, meters.
+    pub min: [Real; 2],
+    /// Upper world x, y bounds of the object's origin, meters.
+    pub max: [Real; 2],
+}
+
+impl Region {
+    /// Whether a rest on `support` at `pose` lies in the region.
+    pub fn contains(&self, support: usize, pose: &Pose) -> bool {
+        support == self.support
+            && (self.min[0]..=self.max[0]).contains(&pose.x)
+            && (self.min[1]..=self.max[1]).contains(&pose.y)
+    }
 }
 
 /// The constants of the speed S* of Eq. 11.
@@ -193,10 +224,20 @@ impl Scene {
             world_from_base,
             supports,
             speed,
+            regions: Vec::new(),
+            crossings: Vec::new(),
             obstacles,
             bvh,
             support_obstacles,
         }
+    }
+
+    /// The scene with these regions and crossings (a [`Region::support`] indexes
+    /// [`Scene::supports`], a crossing indexes `regions`; the scene file's reader checks both).
+    pub fn with_regions(mut self, regions: Vec<Region>, crossings: Vec<[usize; 2]>) -> Scene {
+        self.regions = regions;
+        self.crossings = crossings;
+        self
     }
 
     /// The obstacle support `i` lies on (index into [`Scene::obstacles`]), or `None` when it lies

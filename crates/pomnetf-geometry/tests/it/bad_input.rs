@@ -204,3 +204,56 @@ fn a_mesh_object_gets_rests() {
         assert!(face.flat && face.com_margin >= face.required_margin, "{face:?}");
     }
 }
+
+#[test]
+fn regions_and_crossings_are_read_and_checked() {
+    // The block's top (0.1 x 0.2 m at z = 0.65, world x 0.45-0.55, y 0.4-0.6) is the support.
+    let with = |regions: &str| {
+        GOOD.replace("xyz = [0.5, 0.5, 0.5]", "xyz = [0.5, 0.5, 0.5]\nsupport = true") + regions
+    };
+    let good = with(
+        "[[regions]]\nname = \"top\"\nsupport = \"block\"\n\
+         [[regions]]\nname = \"top_left\"\nsupport = \"block\"\nmin = [0.45, 0.5]\nmax = [0.55, 0.6]\n\
+         [[crossings]]\nbetween = [\"top\", \"top_left\"]\n",
+    );
+    let scene = Scene::from_toml_str(&good, Path::new("s.toml"), Path::new(".")).unwrap();
+    assert_eq!(scene.regions.len(), 2);
+    assert_eq!(scene.regions[0].support, 0);
+    // Without bounds a region is its support's rectangle.
+    let [r0, r1] = [&scene.regions[0], &scene.regions[1]];
+    assert!((r0.min[0] - 0.45).abs() < 1e-12 && (r0.max[1] - 0.6).abs() < 1e-12, "{r0:?}");
+    assert_eq!((r1.min, r1.max), ([0.45, 0.5], [0.55, 0.6]));
+    assert_eq!(scene.crossings, vec![[0, 1]]);
+    // Regions do not change the digest (no distance depends on them).
+    let bare = with("");
+    let bare = Scene::from_toml_str(&bare, Path::new("s.toml"), Path::new(".")).unwrap();
+    assert_eq!(scene.digest(), bare.digest());
+    let region = |name: &str, extra: &str| {
+        format!("[[regions]]\nname = \"{name}\"\nsupport = \"block\"\n{extra}")
+    };
+    check_scene_error(
+        &with("[[regions]]\nname = \"a\"\nsupport = \"table\"\n"),
+        &["regions[0].support", "\"table\"", "block"],
+    );
+    check_scene_error(
+        &with(&region("a", "min = [0.5, 0.5]\nmax = [0.5, 0.6]\n")),
+        &["regions[0].max[0]", "must exceed"],
+    );
+    check_scene_error(
+        &with(&region("a", "min = [0.0, 0.0]\nmax = [0.2, 0.2]\n")),
+        &["regions[0].min", "off its support"],
+    );
+    check_scene_error(
+        &with(&region("a", "min = [nan, 0.5]\nmax = [0.5, 0.6]\n")),
+        &["regions[0].min"],
+    );
+    check_scene_error(&with(&(region("a", "") + &region("a", ""))), &["regions[1].name", "unique"]);
+    check_scene_error(
+        &with(&(region("a", "") + "[[crossings]]\nbetween = [\"a\", \"b\"]\n")),
+        &["crossings[0].between[1]", "\"b\"", "no region"],
+    );
+    check_scene_error(
+        &with(&(region("a", "") + "[[crossings]]\nbetween = [\"a\", \"a\"]\n")),
+        &["crossings[0].between", "two different regions"],
+    );
+}
