@@ -184,6 +184,33 @@ pub(crate) fn table1(results: &Value) -> anyhow::Result<(String, Value)> {
          are mean ± std over the solved cases; SR over all cases, seen and unseen objects."
     )
     .ok();
+    // What the cases ask: how far apart their ends are, how long the shortest solution.
+    let mut case_stats = Vec::new();
+    for s in scenes {
+        let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
+        let cases = s.get("cases").and_then(Value::as_u64).unwrap_or(0);
+        let straight = num(s, "straight_distance_mean_m");
+        let shortest = num(s, "shortest_length_mean_m");
+        let turned = s.get("turned_cases").and_then(Value::as_u64);
+        let fmt = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3} m"));
+        writeln!(
+            md,
+            "- {scene}: start and goal {} apart on average (straight line); the shortest solved \
+             Length of each case {} on average; {} of {cases} cases turn the object 90 degrees \
+             or more.",
+            fmt(straight),
+            fmt(shortest),
+            turned.map_or("–".to_string(), |t| t.to_string()),
+        )
+        .ok();
+        case_stats.push(serde_json::json!({
+            "scene": scene,
+            "cases": cases,
+            "straight_distance_mean_m": straight,
+            "shortest_length_mean_m": shortest,
+            "turned_cases": turned,
+        }));
+    }
     let wall = num(results, "wall_seconds").unwrap_or(0.0);
     writeln!(md, "This run took {:.1} min (reused artefacts cost nothing).", wall / 60.0).ok();
     let json = serde_json::json!({
@@ -191,6 +218,7 @@ pub(crate) fn table1(results: &Value) -> anyhow::Result<(String, Value)> {
         "machine": machine,
         "wall_seconds": wall,
         "rows": json_rows,
+        "cases": case_stats,
     });
     Ok((md, json))
 }

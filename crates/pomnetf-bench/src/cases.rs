@@ -5,10 +5,21 @@
 //! rectangle, collision-free, inside the workspace) that the reachability map marks
 //! reachable, so each case is a real pick-and-place: the object lies somewhere and must end
 //! up lying somewhere else.
+//!
+//! - [`crossing_queries`]: the benchmark's cases. Start and goal lie in the two regions of one
+//!   of the scene's crossings ([`Scene::crossings`]: the two sides of the tabletop's block,
+//!   the U-tunnel's bays, the cabinet's floor and shelf), a share of them turned by 90 degrees
+//!   or more, and none solved by carrying the object straight ([`straight_carry_is_free`]).
+//! - [`random_queries`], [`random_queries_where`]: rests anywhere on the supports, at least a
+//!   distance apart (tests, benches, scenes without crossings).
 
+use std::f64::consts::FRAC_PI_2;
+
+use pomnetf_geometry::distance::signed_distance;
+use pomnetf_geometry::math::{Isometry3, Translation3, Vector3};
 use pomnetf_geometry::placement::{Placement, RestConfig, Rests};
 use pomnetf_geometry::{Object, Pose, Reachability, Real, Scene};
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
@@ -25,6 +36,10 @@ pub struct Query {
     pub start_rest: RestAt,
     /// What the goal rests on.
     pub goal_rest: RestAt,
+    /// The scene's regions ([`Scene::regions`]) the start and the goal lie in, for the cases
+    /// of [`crossing_queries`].
+    #[serde(default)]
+    pub regions: Option<[usize; 2]>,
 }
 
 /// Where a case end rests: a support of the scene and a resting face of the object.
@@ -104,12 +119,148 @@ pub fn random_queries_where(
                     goal: goal.pose,
                     start_rest: RestAt::from(&start),
                     goal_rest: RestAt::from(&goal),
+                    regions: None,
                 });
                 break;
             }
         }
     }
     res
+}
+
+/// How [`crossing_queries`] draws its cases.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrossingConfig {
+    /// The least share of the cases whose object turns by `turn` or more between start and
+    /// goal (another resting face down, or a large yaw), in [0, 1]. Default 0.5.
+    pub turn_share: Real,
+    /// The turn those cases make at least, radians. Default pi / 2.
+    pub turn: Real,
+    /// How high the straight carry of [`straight_carry_is_free`] lifts the object off its
+    /// supports, meters. Default: OManip's lift off a rest
+    /// (`pomnetf_plan::OManipConfig::default().lift_height`, 0.06).
+    pub lift: Real,
+    /// Smallest translation between start and goal, meters. Default 0.2.
+    pub min_separation: Real,
+}
+
+impl Default for CrossingConfig {
+    fn default() -> CrossingConfig {
+        CrossingConfig {
+            turn_share: 0.5,
+            turn: FRAC_PI_2,
+            lift: pomnetf_plan::OManipConfig::default().lift_height,
+            min_separation: 0.2,
+        }
+    }
+}
+
+/// Tries per case before its object is given up for that case.
+const CROSSING_TRIES: usize = 2000;
+
+/// `n` cases across the scene's crossings: objects in turn, crossings in turn (each case from
+/// one region of its crossing to the other, the direction drawn), start and goal stable rests
+/// reachable by `reach` and accepted by `accept(object index, pose)` (asked about a start
+/// before its goal is drawn), at least `min_separation` apart, and whose straight carry
+/// ([`straight_carry_is_free`]) meets an obstacle. While fewer than `turn_share` of the cases
+/// so far turn by `turn`, the next one must. The same seed gives the same cases. A case whose
+/// object has no rests, or for which no pair is found in 2000 tries, is skipped. Empty when
+/// the scene declares no crossings.
+pub fn crossing_queries(
+    scene: &Scene,
+    objects: &[Object],
+    reach: &(impl Reachability + ?Sized),
+    n: usize,
+    seed: u64,
+    cfg: &CrossingConfig,
+    accept: &mut dyn FnMut(usize, &Pose) -> bool,
+) -> Vec<Query> {
+    let mut res = Vec::with_capacity(n);
+    if objects.is_empty() || scene.crossings.is_empty() {
+        return res;
+    }
+    let rests: Vec<Option<Rests>> =
+        objects.iter().map(|o| Rests::new(o, &RestConfig::default()).ok()).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut turned = 0usize;
+    for i in 0..n {
+        let k = i % objects.len();
+        let (object, Some(rests)) = (&objects[k], &rests[k]) else { continue };
+        let crossing = scene.crossings[i % scene.crossings.len()];
+        let must_turn = (turned as Real) < cfg.turn_share * (res.len() + 1) as Real;
+        let draw = |rng: &mut ChaCha8Rng, region: usize| {
+            let r = &scene.regions[region];
+            let mut keep = |p: &Placement| r.contains(p.support, &p.pose);
+            let p = rests.sample_on(scene, object, r.support, 1, rng, &mut keep).pop()?;
+            (reach.reachability(&p.pose) > 0.0).then_some(p)
+        };
+        for _ in 0..CROSSING_TRIES {
+            let [a, b] = if rng.random::<bool>() { crossing } else { [crossing[1], crossing[0]] };
+            let Some(start) = draw(&mut rng, a) else { continue };
+            if !accept(k, &start.pose) {
+                continue;
+            }
+            let Some(goal) = draw(&mut rng, b) else { continue };
+            let turn = turn_angle(&start.pose, &goal.pose);
+            if start.pose.translation_distance(&goal.pose) < cfg.min_separation
+                || (must_turn && turn < cfg.turn)
+                || straight_carry_is_free(scene, object, &start.pose, &goal.pose, cfg.lift)
+                || !accept(k, &goal.pose)
+            {
+                continue;
+            }
+            turned += usize::from(turn >= cfg.turn);
+            res.push(Query {
+                object: k,
+                start: start.pose,
+                goal: goal.pose,
+                start_rest: RestAt::from(&start),
+                goal_rest: RestAt::from(&goal),
+                regions: Some([a, b]),
+            });
+            break;
+        }
+    }
+    res
+}
+
+/// The rotation between the orientations of two poses, radians in [0, pi].
+pub fn turn_angle(a: &Pose, b: &Pose) -> Real {
+    a.to_isometry().rotation.angle_to(&b.to_isometry().rotation)
+}
+
+/// Whether carrying the object straight solves the case: lifted `lift` meters straight up from
+/// its start, moved along the straight line (and the shortest rotation) to `lift` above its
+/// goal, and lowered straight down, it keeps a positive clearance from every obstacle, checked
+/// every 5 mm and 0.02 rad (the ends, resting on their supports, excepted).
+pub fn straight_carry_is_free(
+    scene: &Scene,
+    object: &Object,
+    start: &Pose,
+    goal: &Pose,
+    lift: Real,
+) -> bool {
+    let up = Vector3::z() * lift;
+    let (a, b) = (start.to_isometry(), goal.to_isometry());
+    let raised = |p: &Isometry3<Real>| {
+        Isometry3::from_parts(Translation3::from(p.translation.vector + up), p.rotation)
+    };
+    let (a_up, b_up) = (raised(&a), raised(&b));
+    let legs = [(a, a_up), (a_up, b_up), (b_up, b)];
+    legs.iter().enumerate().all(|(leg, (from, to))| {
+        let dt = (to.translation.vector - from.translation.vector).norm();
+        let dr = from.rotation.angle_to(&to.rotation);
+        let steps = ((dt / 0.005).max(dr / 0.02).ceil() as usize).max(1);
+        (0..=steps).all(|j| {
+            // The resting ends touch their supports by design.
+            if (leg == 0 && j == 0) || (leg == 2 && j == steps) {
+                return true;
+            }
+            let s = j as Real / steps as Real;
+            let at = from.lerp_slerp(to, s);
+            signed_distance(scene, object, &at) > 0.0
+        })
+    })
 }
 
 #[cfg(test)]

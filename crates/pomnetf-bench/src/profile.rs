@@ -88,10 +88,34 @@ pub struct CaseSettings {
     /// within reach (the reachability map). Default: true.
     #[serde(default = "held_ends_default")]
     pub held_ends: bool,
+    /// Where the ends lie. Default: `crossings`.
+    #[serde(default)]
+    pub ends: CaseEnds,
+    /// With `ends = "crossings"`: the least share of the cases whose object turns by 90
+    /// degrees or more between start and goal, in [0, 1]. Default: 0.5.
+    #[serde(default = "turn_share_default")]
+    pub turn_share: Real,
+}
+
+/// Where a profile's case ends lie.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CaseEnds {
+    /// In the two regions of one of the scene's crossings, the straight carry blocked
+    /// ([`crate::cases::crossing_queries`]); a scene that declares no crossings takes
+    /// `anywhere`.
+    #[default]
+    Crossings,
+    /// Rests anywhere on the scene's supports ([`crate::cases::random_queries_where`]).
+    Anywhere,
 }
 
 fn held_ends_default() -> bool {
     true
+}
+
+fn turn_share_default() -> Real {
+    0.5
 }
 
 /// The planners' settings.
@@ -172,6 +196,10 @@ impl Profile {
         let share = self.cases.unseen_share;
         if !(0.0..=1.0).contains(&share) {
             bail!("cases.unseen_share = {share}: must lie in [0, 1]");
+        }
+        let turn = self.cases.turn_share;
+        if !(0.0..=1.0).contains(&turn) {
+            bail!("cases.turn_share = {turn}: must lie in [0, 1]");
         }
         let sep = self.cases.min_separation;
         if !(sep.is_finite() && sep >= 0.0) {

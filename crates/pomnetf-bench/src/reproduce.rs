@@ -37,10 +37,10 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::cases::{Query, random_queries_where};
+use crate::cases::{CrossingConfig, Query, crossing_queries, random_queries_where};
 use crate::check_plans::{PlanCheck, check_dir};
 use crate::fixture::trained_field;
-use crate::profile::{Method, Profile, resolve_objects};
+use crate::profile::{CaseEnds, Method, Profile, resolve_objects};
 
 /// The `schema` of [`Results`] this build writes.
 pub const RESULTS_SCHEMA: u32 = 1;
@@ -95,6 +95,16 @@ pub struct SceneResults {
     pub training: Vec<TrainingRecord>,
     /// The methods' results, in the profile's order (empty with `train_only`).
     pub methods: Vec<MethodResults>,
+    /// Mean straight-line distance between the cases' start and goal positions, m.
+    #[serde(default)]
+    pub straight_distance_mean_m: Real,
+    /// Mean over the cases some method solved of the shortest Length among the methods that
+    /// solved it, m (`None` when no case was solved).
+    #[serde(default)]
+    pub shortest_length_mean_m: Option<Real>,
+    /// Cases whose object turns by 90 degrees or more between start and goal.
+    #[serde(default)]
+    pub turned_cases: usize,
 }
 
 /// The training of one field.
@@ -151,6 +161,12 @@ pub struct Summary {
     pub length_std_m: Option<Real>,
     /// Median planning seconds of the solved cases.
     pub time_median_s: Option<Real>,
+    /// Mean object rotation of the solved plans, rad.
+    #[serde(default)]
+    pub rotation_mean_rad: Option<Real>,
+    /// Mean SE(3) length of the solved plans ([`CaseRecord::se3_length_m`]), m.
+    #[serde(default)]
+    pub se3_length_mean_m: Option<Real>,
     /// Solved plans with at least one regrasp.
     pub with_regrasp: usize,
 }
@@ -170,8 +186,15 @@ pub struct CaseRecord {
     pub time_s: Real,
     /// Validation seconds.
     pub validation_s: Real,
-    /// Object translation along the plan, m (0 when unsolved).
+    /// Object translation along the plan, m (0 when unsolved): the paper's Length.
     pub length_m: Real,
+    /// Object rotation along the plan, rad (0 when unsolved).
+    #[serde(default)]
+    pub rotation_rad: Real,
+    /// The plan's SE(3) length, m (0 when unsolved): the sum over its steps of
+    /// sqrt(translation^2 + (w rotation)^2), w = [`SE3_ROT_WEIGHT`].
+    #[serde(default)]
+    pub se3_length_m: Real,
     /// Grasp changes.
     pub regrasps: usize,
     /// Why it failed (the failure reason's kind), when it did.
@@ -193,6 +216,10 @@ pub struct CaseFile {
     /// The stable-rest rule every end was drawn and checked with (`RestConfig`, debug form).
     #[serde(default)]
     pub rests: String,
+    /// Where the ends were drawn: the scene's regions and crossings (debug form) and the
+    /// straight carry's lift, or `"anywhere"`.
+    #[serde(default)]
+    pub ends: String,
     /// Object names (index order of `Query::object`) with their digests and whether seen.
     pub objects: Vec<CaseObject>,
     /// The settings they were drawn with.
@@ -287,6 +314,23 @@ pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
             unseen_cases: cases.queries.iter().filter(|q| !cases.objects[q.object].seen).count(),
             training: Vec::new(),
             methods: Vec::new(),
+            straight_distance_mean_m: mean_std(
+                &cases
+                    .queries
+                    .iter()
+                    .map(|q| q.start.translation_distance(&q.goal))
+                    .collect::<Vec<_>>(),
+            )
+            .0
+            .unwrap_or(0.0),
+            shortest_length_mean_m: None,
+            turned_cases: cases
+                .queries
+                .iter()
+                .filter(|q| {
+                    crate::cases::turn_angle(&q.start, &q.goal) >= std::f64::consts::FRAC_PI_2
+                })
+                .count(),
         };
         let data_cfg = DatasetConfig {
             tuples_per_object: profile.data.tuples_per_object,
@@ -334,6 +378,7 @@ pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
                 }
                 scene_res.methods.push(m);
             }
+            scene_res.shortest_length_mean_m = shortest_length_mean(&scene_res.methods);
         }
         res.scenes.push(scene_res);
     }
@@ -421,6 +466,16 @@ fn case_file(
         reachability: reach.identity(),
         held_ends: held_ends.clone(),
         rests: format!("{:?}", RestConfig::default()),
+        ends: if crossings(scene, &settings) {
+            format!(
+                "crossings {:?} of regions {:?}, lift {}",
+                scene.crossings,
+                scene.regions,
+                CrossingConfig::default().lift
+            )
+        } else {
+            "anywhere".to_string()
+        },
         objects: objects.clone(),
         settings: settings.clone(),
         queries,
@@ -441,35 +496,24 @@ fn case_file(
     };
     let n_seen = settings.per_scene - n_unseen;
     let seed = settings.seed;
-    let mut queries = random_queries_where(
-        scene,
-        seen,
-        reach,
-        n_seen,
-        seed,
-        settings.min_separation,
-        &mut held_filter(scene, robot, seen, grasps, &hold, settings.held_ends, seed),
-    );
+    let crossing = CrossingConfig {
+        turn_share: settings.turn_share,
+        min_separation: settings.min_separation,
+        ..CrossingConfig::default()
+    };
+    let draw = |objects: &[Object], grasps: &[Vec<Grasp>], n: usize, seed: u64| {
+        let mut held = held_filter(scene, robot, objects, grasps, &hold, settings.held_ends, seed);
+        if crossings(scene, &settings) {
+            crossing_queries(scene, objects, reach, n, seed, &crossing, &mut held)
+        } else {
+            random_queries_where(scene, objects, reach, n, seed, settings.min_separation, &mut held)
+        }
+    };
+    let mut queries = draw(seen, grasps, n_seen, seed);
     queries.extend(
-        random_queries_where(
-            scene,
-            unseen,
-            reach,
-            n_unseen,
-            seed ^ 0x5eed,
-            settings.min_separation,
-            &mut held_filter(
-                scene,
-                robot,
-                unseen,
-                &grasps[seen.len()..],
-                &hold,
-                settings.held_ends,
-                seed ^ 0x5eed,
-            ),
-        )
-        .into_iter()
-        .map(|q| Query { object: q.object + seen.len(), ..q }),
+        draw(unseen, &grasps[seen.len()..], n_unseen, seed ^ 0x5eed)
+            .into_iter()
+            .map(|q| Query { object: q.object + seen.len(), ..q }),
     );
     let cases = want(queries);
     let text = serde_json::to_string_pretty(&cases).expect("cases serialize");
@@ -477,6 +521,11 @@ fn case_file(
         .with_context(|| format!("{}", path.display()))?;
     dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
     Ok(cases)
+}
+
+/// Whether a scene's cases are drawn across its crossings.
+fn crossings(scene: &Scene, settings: &crate::profile::CaseSettings) -> bool {
+    settings.ends == CaseEnds::Crossings && !scene.crossings.is_empty()
 }
 
 /// Every end of `cases` must be a stable rest of its object (a case is a pick-and-place): a
@@ -642,8 +691,18 @@ fn record(case: usize, object: &Object, seen: bool, outcome: PlanOutcome) -> Cas
     let stats = outcome.stats();
     let t = stats.timings;
     let time_s = (t.total_s - t.validation_s).max(0.0);
+    let (mut rotation_rad, mut se3_length_m) = (0.0, 0.0);
     let (solved, length_m, regrasps, failure) = match &outcome {
         PlanOutcome::Solved(plan) => {
+            rotation_rad = plan.stats.object_rotation;
+            se3_length_m = plan
+                .object_path
+                .windows(2)
+                .map(|w| {
+                    let (t, r) = (w[0].translation_distance(&w[1]), w[0].rotation_angle(&w[1]));
+                    (t * t + (SE3_ROT_WEIGHT * r).powi(2)).sqrt()
+                })
+                .sum();
             (true, plan.stats.object_translation, plan.regrasps.len(), None)
         }
         PlanOutcome::Failed(f) => {
@@ -662,10 +721,17 @@ fn record(case: usize, object: &Object, seen: bool, outcome: PlanOutcome) -> Cas
         time_s,
         validation_s: t.validation_s,
         length_m,
+        rotation_rad,
+        se3_length_m,
         regrasps,
         failure,
     }
 }
+
+/// Meters per radian in the SE(3) length of [`CaseRecord::se3_length_m`]: the pose metric's
+/// (`pomnetf_geometry::PoseMetric::default`, 0.1 m/rad: a 20 cm object's rim sweeps about
+/// that much per radian).
+pub const SE3_ROT_WEIGHT: Real = 0.1;
 
 /// The summary of a method's records.
 pub fn summarize(records: &[CaseRecord]) -> Summary {
@@ -679,6 +745,8 @@ pub fn summarize(records: &[CaseRecord]) -> Summary {
     let lengths: Vec<Real> = solved.iter().map(|r| r.length_m).collect();
     let (time_mean_s, time_std_s) = mean_std(&times);
     let (length_mean_m, length_std_m) = mean_std(&lengths);
+    let rotations: Vec<Real> = solved.iter().map(|r| r.rotation_rad).collect();
+    let se3: Vec<Real> = solved.iter().map(|r| r.se3_length_m).collect();
     Summary {
         cases: records.len(),
         solved: solved.len(),
@@ -690,8 +758,24 @@ pub fn summarize(records: &[CaseRecord]) -> Summary {
         length_mean_m,
         length_std_m,
         time_median_s: median(&times),
+        rotation_mean_rad: mean_std(&rotations).0,
+        se3_length_mean_m: mean_std(&se3).0,
         with_regrasp: solved.iter().filter(|r| r.regrasps > 0).count(),
     }
+}
+
+/// The mean over the cases some method solved of the shortest Length of a solved plan.
+fn shortest_length_mean(methods: &[MethodResults]) -> Option<Real> {
+    let n = methods.iter().map(|m| m.records.len()).max().unwrap_or(0);
+    let shortest: Vec<Real> = (0..n)
+        .filter_map(|case| {
+            methods
+                .iter()
+                .filter_map(|m| m.records.get(case).filter(|r| r.solved).map(|r| r.length_m))
+                .min_by(Real::total_cmp)
+        })
+        .collect();
+    mean_std(&shortest).0
 }
 
 fn mean_std(v: &[Real]) -> (Option<Real>, Option<Real>) {

@@ -1,6 +1,7 @@
 use super::*;
 use pomnetf_geometry::AlwaysReachable;
 use pomnetf_geometry::distance::signed_distance;
+use pomnetf_geometry::math::Isometry3;
 use pomnetf_geometry::placement::{RestConfig, Rests};
 
 #[test]
@@ -52,4 +53,107 @@ fn a_filter_is_asked_about_both_ends_and_obeyed() {
     assert!(
         random_queries_where(&scene, &objects, &AlwaysReachable, 2, 3, 0.1, &mut never).is_empty()
     );
+}
+
+/// Whether the object, carried as [`straight_carry_is_free`] says (lifted `lift`, straight
+/// across, lowered), touches an obstacle: this test's own interpolation (every 1 mm and
+/// 0.005 rad) and parry's intersection test of every object part against every obstacle.
+fn straight_carry_meets_an_obstacle(
+    scene: &Scene,
+    object: &Object,
+    start: &Pose,
+    goal: &Pose,
+    lift: Real,
+) -> bool {
+    use pomnetf_geometry::math::UnitQuaternion;
+    let (a, b) = (start.to_isometry(), goal.to_isometry());
+    let up = |p: &Isometry3<Real>| {
+        let mut p = *p;
+        p.translation.vector.z += lift;
+        p
+    };
+    let legs = [(a, up(&a)), (up(&a), up(&b)), (up(&b), b)];
+    for (leg, (from, to)) in legs.iter().enumerate() {
+        let dt = (to.translation.vector - from.translation.vector).norm();
+        let dr = from.rotation.angle_to(&to.rotation);
+        let n = ((dt / 0.001).max(dr / 0.005).ceil() as usize).max(1);
+        for j in 0..=n {
+            if (leg == 0 && j == 0) || (leg == 2 && j == n) {
+                continue;
+            }
+            let s = j as Real / n as Real;
+            let t = from.translation.vector.lerp(&to.translation.vector, s);
+            let r: UnitQuaternion<Real> = from.rotation.slerp(&to.rotation, s);
+            let world_from_obj = Isometry3::from_parts(t.into(), r);
+            for (obj_from_part, part) in object.parts() {
+                for o in scene.obstacles() {
+                    let hit = pomnetf_geometry::parry::query::intersection_test(
+                        &(world_from_obj * obj_from_part),
+                        &**part,
+                        &o.world_from_shape,
+                        &*o.shape,
+                    )
+                    .unwrap();
+                    if hit {
+                        return true;
+                    }
+                }
+            }
+        }
+    }
+    false
+}
+
+#[test]
+fn crossing_cases_rest_in_their_regions_half_turn_and_none_is_a_straight_carry() {
+    let objects = vec![
+        Object::builtin("004_sugar_box").unwrap(),
+        Object::builtin("025_mug").unwrap(),
+        Object::builtin("006_mustard_bottle").unwrap(),
+    ];
+    let cfg = CrossingConfig::default();
+    let oracle = pomnetf_oracle::OracleConfig::default();
+    for name in pomnetf_geometry::scene::BUILTIN_SCENES {
+        let scene = Scene::builtin(name).unwrap();
+        assert!(!scene.crossings.is_empty(), "{name}");
+        let mut all = |_: usize, _: &Pose| true;
+        let cases = crossing_queries(&scene, &objects, &AlwaysReachable, 12, 5, &cfg, &mut all);
+        assert_eq!(cases.len(), 12, "{name}");
+        let mut turned = 0;
+        for (i, q) in cases.iter().enumerate() {
+            let at = format!("{name} case {i}");
+            let object = &objects[q.object];
+            assert_eq!(q.object, i % objects.len(), "{at}: objects in turn");
+            let [ra, rb] = q.regions.unwrap();
+            let crossing = scene.crossings[i % scene.crossings.len()];
+            assert!([ra, rb] == crossing || [rb, ra] == crossing, "{at}: crossings in turn");
+            for (pose, region) in [(&q.start, ra), (&q.goal, rb)] {
+                // A stable rest by the oracle's own rule, on the region's support, its origin
+                // inside the region's bounds.
+                pomnetf_oracle::check_rest(&scene, object, pose, &oracle)
+                    .unwrap_or_else(|e| panic!("{at}: {e}"));
+                let r = &scene.regions[region];
+                let rests = Rests::new(object, &RestConfig::default()).unwrap();
+                assert_eq!(rests.rest_of(&scene, object, pose).unwrap().support, r.support);
+                assert!((r.min[0]..=r.max[0]).contains(&pose.x), "{at}: {pose:?} in {r:?}");
+                assert!((r.min[1]..=r.max[1]).contains(&pose.y), "{at}: {pose:?} in {r:?}");
+            }
+            assert!(q.start.translation_distance(&q.goal) >= cfg.min_separation, "{at}");
+            // The turn from the quaternions: 2 acos |q1 . q2|.
+            let (a, b) = (q.start.to_isometry().rotation, q.goal.to_isometry().rotation);
+            let turn = 2.0 * a.coords.dot(&b.coords).abs().min(1.0).acos();
+            turned += usize::from(turn >= std::f64::consts::FRAC_PI_2 - 1e-9);
+            assert!(
+                straight_carry_meets_an_obstacle(&scene, object, &q.start, &q.goal, cfg.lift),
+                "{at}: solved by carrying it straight"
+            );
+        }
+        assert!(2 * turned >= cases.len(), "{name}: {turned} of {} turn", cases.len());
+        let again = crossing_queries(&scene, &objects, &AlwaysReachable, 12, 5, &cfg, &mut all);
+        assert_eq!(cases, again, "{name}: seeded");
+    }
+    // No crossings, no cases.
+    let bare = Scene::builtin("tabletop").unwrap().with_regions(Vec::new(), Vec::new());
+    let mut all = |_: usize, _: &Pose| true;
+    assert!(crossing_queries(&bare, &objects, &AlwaysReachable, 4, 5, &cfg, &mut all).is_empty());
 }

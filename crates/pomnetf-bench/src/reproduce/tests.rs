@@ -9,6 +9,8 @@ fn rec(case: usize, seen: bool, solved: bool, time_s: Real, length_m: Real) -> C
         time_s,
         validation_s: 0.01,
         length_m,
+        rotation_rad: length_m / 2.0,
+        se3_length_m: length_m * 1.1,
         regrasps: usize::from(case == 0),
         failure: (!solved).then(|| "no-arm-motion".into()),
     }
@@ -28,6 +30,8 @@ fn summaries_count_only_solved_cases_for_time_and_length() {
     assert!((s.seen_success_percent.unwrap() - 200.0 / 3.0).abs() < 1e-9);
     assert_eq!(s.unseen_success_percent, Some(0.0));
     assert!((s.time_mean_s.unwrap() - 0.2).abs() < 1e-12);
+    assert!((s.rotation_mean_rad.unwrap() - 0.75).abs() < 1e-12);
+    assert!((s.se3_length_mean_m.unwrap() - 1.65).abs() < 1e-12);
     assert!((s.time_std_s.unwrap() - 0.1).abs() < 1e-12);
     assert!((s.length_mean_m.unwrap() - 1.5).abs() < 1e-12);
     assert!((s.length_std_m.unwrap() - 0.5).abs() < 1e-12);
@@ -109,4 +113,26 @@ fn cases_are_stored_reused_and_redrawn_when_their_inputs_change() {
     assert!(err.contains("tabletop.json") && err.contains("queries[1].goal"), "{err}");
     assert!(err.contains("not a stable rest"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_shortest_length_is_the_least_over_the_methods_that_solved_each_case() {
+    let method = |m: Method, records: Vec<CaseRecord>| MethodResults {
+        method: m,
+        reused: false,
+        summary: summarize(&records),
+        records,
+        plan_check: None,
+    };
+    let methods = [
+        method(Method::PomNetf, vec![rec(0, true, true, 0.1, 1.0), rec(1, true, false, 1.0, 0.0)]),
+        method(Method::Jist, vec![rec(0, true, true, 0.1, 0.5), rec(1, true, false, 1.0, 0.0)]),
+        method(
+            Method::RrtConnect,
+            vec![rec(0, true, false, 0.1, 0.0), rec(1, true, true, 1.0, 2.0)],
+        ),
+    ];
+    assert_eq!(shortest_length_mean(&methods), Some((0.5 + 2.0) / 2.0));
+    assert_eq!(shortest_length_mean(&methods[..1]), Some(1.0));
+    assert_eq!(shortest_length_mean(&[]), None);
 }
