@@ -348,3 +348,35 @@ fn the_run_share_is_the_further_of_steps_and_seconds() {
     // No time budget: steps alone.
     assert!((run_share(1000, 1e9, 4000, f64::INFINITY) - 0.25).abs() < 1e-12);
 }
+
+/// Issue 17: a field trained to a step budget (no time cap: the schedules follow the steps)
+/// is the same field on a slower machine: two runs of the same data, seed and steps write the
+/// same weights, byte for byte, whatever their wall time.
+#[test]
+fn a_step_budget_gives_the_same_weights_twice() {
+    let scene = empty_scene();
+    let data = dataset(&scene, 600);
+    let cfg = TrainConfig { max_seconds: f64::INFINITY, checkpoint_every: 20, ..small_train(40) };
+    let weights = |dir: &std::path::Path| {
+        let report = train(&scene, &data, &cfg, dir, false, false).unwrap();
+        assert_eq!(report.steps, 40);
+        std::fs::read(dir.join(checkpoint::WEIGHTS_FILE)).unwrap()
+    };
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let first = weights(a.path());
+    // The second run is slowed down by a busy thread beside it: the wall time differs, the
+    // field must not.
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let second = std::thread::scope(|s| {
+        s.spawn(|| {
+            let mut x = 0u64;
+            while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
+            }
+        });
+        let w = weights(b.path());
+        stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        w
+    });
+    assert!(first == second, "two runs of the same step budget gave different weights");
+}
