@@ -306,13 +306,7 @@ pub fn object_path(
         if let Some((_, d)) = trees[b].nn.nearest(&new_pose) {
             gap = gap.min(d);
         }
-        let met = loop {
-            match extend(space, &mut trees[b], &new_pose, cfg) {
-                Extend::Advanced(_) => continue,
-                Extend::Reached(j) => break Some(j),
-                Extend::Trapped => break None,
-            }
-        };
+        let met = connect(space, &mut trees[b], &new_pose, cfg, deadline);
         if let Some(j) = met {
             let mut poses = trees[a].branch(new);
             let mut rest = trees[b].branch(j);
@@ -414,6 +408,37 @@ impl Tree {
         res.reverse();
         res
     }
+}
+
+/// `tree` extended toward `target` until it reaches it (its node) or is trapped (`None`).
+/// Also trapped when a step brings the tree no nearer to `target` (embedding distance) or the
+/// deadline has passed, so that the loop ends whatever the input: a cabinet case of the quick
+/// profile grew the tree without end here, 1.2 GB in 20 minutes, when this loop only stopped
+/// at `Reached` or `Trapped`.
+fn connect(
+    space: &ObjectSpace<'_, '_>,
+    tree: &mut Tree,
+    target: &Pose,
+    cfg: &RrtConnectConfig,
+    deadline: Instant,
+) -> Option<usize> {
+    let w = space.metric().rot_weight;
+    let mut nearest = Real::INFINITY;
+    for step in 0usize.. {
+        match extend(space, tree, target, cfg) {
+            Extend::Reached(j) => return Some(j),
+            Extend::Trapped => return None,
+            Extend::Advanced(i) => {
+                let d = crate::nn::embedding_distance(&tree.poses[i], target, w);
+                let late = step % 8 == 7 && Instant::now() > deadline;
+                if d >= nearest || late {
+                    return None;
+                }
+                nearest = d;
+            }
+        }
+    }
+    None
 }
 
 /// One step of `tree` toward `target`.
