@@ -358,7 +358,16 @@ fn sample_from_draws(
     let mut res: Vec<Grasp> = per_point.into_iter().flatten().collect();
     // A stable sort: equal scores keep the order of their draws.
     res.sort_by(|a, b| b.score.total_cmp(&a.score));
-    dedup_sorted(res, cfg)
+    let mut res = dedup_sorted(res, cfg);
+    // The width (step 4) of the grasps kept only: it takes a bisection, and neither the
+    // score nor the dedup depends on it.
+    let width = |g: &mut Grasp| g.width = ctx.first_touch(&g.obj_from_grasp, g.span(), g.opening);
+    if res.len() >= PAR_MIN_POINTS {
+        res.par_iter_mut().for_each(width);
+    } else {
+        res.iter_mut().for_each(width);
+    }
+    res
 }
 
 /// What the evaluation of one surface point needs.
@@ -466,10 +475,10 @@ impl Context<'_> {
                 }
             }
             let Some(opening) = found else { continue };
-            let width = self.first_touch(&obj_from_grasp, span, opening);
             out.push(Grasp {
                 obj_from_grasp,
-                width,
+                // The first touch, computed for the grasps kept (`sample_from_draws`).
+                width: span,
                 opening,
                 score,
                 contacts: [*p, *q],
