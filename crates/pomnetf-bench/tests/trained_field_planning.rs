@@ -113,16 +113,11 @@ fn plan_all(scene: &Scene, objects: &[Object], evaluator: &FieldEvaluator) -> (u
             if let Err(e) = check_plan(&problem, plan, &dense) {
                 panic!("a solved plan fails the denser validation: {e:?}\n{q:?}");
             }
-            // The independent oracle. FIXME(hand): smoothed plans, the validator's hand bounds
-            // (`with_validator_hand_bounds`). FIXME(grasps): the mug's grasps close the fingers
-            // on its surface mesh, up to 4.5 mm inside its convex pieces (the oracle allows the
-            // hand 1 mm into the object; 5.05 mm seen where the fingers close at a regrasp); 6 mm here
-            // until the grasps and the pieces agree.
+            // The independent oracle at its default tolerances (the fingers hold the object
+            // where they first touch its convex pieces or its mesh). FIXME(hand): smoothed
+            // plans, the validator's hand bounds (`with_validator_hand_bounds`).
             let json = serde_json::to_string(plan).unwrap();
-            let cfg = pomnetf_oracle::OracleConfig {
-                contact_tolerance: 0.006,
-                ..pomnetf_oracle::OracleConfig::default()
-            };
+            let cfg = pomnetf_oracle::OracleConfig::default();
             let cfg = pomnetf_oracle::panda::with_validator_hand_bounds(cfg);
             let what = format!("{q:?}");
             pomnetf_oracle::panda::check_solved(&what, &json, scene, object, &cfg);
