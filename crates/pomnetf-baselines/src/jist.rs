@@ -1,48 +1,51 @@
-//! A JIST-like planner (after Kimmel et al., "Fast, anytime motion planning for prehensile
-//! manipulation in clutter", the Jacobian Informed Search Tree; paper Sec. V).
+//! The JIST-based baseline of Table I (after Kimmel et al., "Fast, anytime motion planning for
+//! prehensile manipulation in clutter", the Jacobian Informed Search Tree; paper Sec. V): as
+//! the paper states for its sampling baselines, it builds the object's trajectory in the
+//! workspace and hands it to OManip (grasps, regrasps on stable rests, smoothing).
 //!
 //! - [`Jist`]: the [`Planner`] (`jist`).
+//! - [`object_path`]: the object path alone, a tree over object poses guided by a
+//!   [`NavigationFunction`].
 //!
 //! # The algorithm
 //!
 //! 1. A [`NavigationFunction`] over the object's position: Dijkstra on a grid over the
 //!    workspace from the goal, with a cost that grows near obstacles.
-//! 2. For each grasp of the problem in score order (at most [`JistConfig::max_grasps`] of those
-//!    the hand reaches collision-free at both the start and the goal, by IK), a tree in the
-//!    arm's joint space rooted at the start configuration, the object held. Each extension
-//!    picks the node of least heuristic (its cell's cost-to-go plus
-//!    [`JistConfig::rotation_weight`] times its rotation to the goal, plus one step's worth
-//!    per earlier try from it), or for a share [`JistConfig::explore`] of the extensions the
-//!    node nearest a random pose; takes as task-space target the point
-//!    [`JistConfig::lookahead`] ahead along the navigation function's descent (noised more
-//!    the more often the node was tried) and the rotation a step along the arc to the goal's;
-//!    and steers the arm toward it by damped least squares on the tool Jacobian, moving the
-//!    object at most [`JistConfig::step`] and [`JistConfig::rotation_step`] and each joint at
-//!    most [`JistConfig::max_joint_step`]. A new node is kept when its object pose is valid
-//!    ([`ObjectSpace`]), the object's motion from its parent passes the validator's object
-//!    check, and the arm's motion with the object attached passes the joint path check.
+//! 2. A tree of object poses rooted at the start (lifted off its rest, as RRT-Connect's). Each
+//!    extension picks the node of least heuristic (its cell's cost-to-go plus
+//!    [`JistConfig::rotation_weight`] times its rotation to the goal, plus one step's worth per
+//!    earlier try from it), or for a share [`JistConfig::explore`] of the extensions the node
+//!    nearest a random pose; its target is the point [`JistConfig::lookahead`] ahead along the
+//!    navigation function's descent (noised more the more often the node was tried) with the
+//!    rotation a step along the arc to the goal's; the object moves toward it at most
+//!    [`JistConfig::step`] and [`JistConfig::rotation_step`]. A new node is kept when its pose
+//!    is valid and the motion from its parent passes the validator's object check
+//!    ([`ObjectSpace`]: collisions, workspace, and IK_r when the problem has a map).
 //! 3. When a node comes within [`JistConfig::connect_translation`] and
-//!    [`JistConfig::connect_rotation`] of the goal, the straight object path from it to the
-//!    goal is tried by trajectory IK; when that passes the checks, the branch to the node and
-//!    that last stretch are the arm's and the object's paths: one segment, no regrasp.
-//! 4. RMP smoothing (when on) and the shared validation, as every planner.
+//!    [`JistConfig::connect_rotation`] of the goal and the straight motion to the goal is
+//!    valid, the branch and that motion are the object path; shortcuts that keep clearance
+//!    shorten it (RRT-Connect's, [`crate::rrt_connect::shortcut_path`]).
+//! 4. OManip along it, decouple's halves planned by the same tree (the navigation function
+//!    retargeted to each half's goal, the grid's clearances reused); RMP smoothing and the
+//!    shared validation.
 //!
-//! The object poses recorded along the tree are the ones the arm's configurations put the
-//! object at (FK), the first and the last replaced by the problem's start and goal.
+//! Where Kimmel et al. steer the arm by the tool Jacobian, here the tree is over the object's
+//! poses and OManip maps it to the arm; the single-grasp JIST in joint space is
+//! [`crate::jist_arm`].
+//!
+//! Deterministic for a seed; every search stops on its work budgets ([`JistConfig::max_iterations`]
+//! per tree, [`JistConfig::max_total_iterations`] per call, OManip's), the time limit is a
+//! safety net.
 
-use std::time::Instant;
+use std::collections::HashMap;
+use std::time::{Duration, Instant};
 
-use nalgebra::{Matrix6, Matrix6xX, Vector6};
-use pomnetf_geometry::math::Isometry3;
 use pomnetf_geometry::sample::uniform_pose;
 use pomnetf_geometry::{Pose, Real};
-use pomnetf_kinematics::collision::{CollisionWorkspace, check_q};
-use pomnetf_kinematics::ik::{self, IkWorkspace, TrajectoryOutcome};
-use pomnetf_kinematics::{Attached, IkConfig, PathCheck, check_joint_path, fk_into, jacobian_into};
-use pomnetf_plan::omanip::densify;
 use pomnetf_plan::{
-    FailureReason, PlanOutcome, PlanStats, PlanValidationConfig, Planner, Problem, Result,
-    RmpConfig, Segment,
+    Budget, FailureReason, FlowStats, FlowStop, OManipConfig, OManipOutcome, PlanOutcome,
+    PlanStats, PlanTail, PlanValidationConfig, Planner, Problem, Result, RmpConfig, deadline_after,
+    lifted_ends, omanip, splice,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -50,11 +53,10 @@ use serde::Deserialize;
 
 use crate::navigation::{NavigationConfig, NavigationFunction};
 use crate::nn::PoseTree;
-use crate::rrt_connect::invalid;
+use crate::rrt_connect::{derived_seed, invalid, shortcut_path};
 use crate::space::ObjectSpace;
-use pomnetf_plan::{PlanTail, deadline_after};
 
-/// The JIST-like planner.
+/// The JIST-based planner: a guided tree over object poses, then OManip.
 #[derive(Debug, Clone)]
 pub struct Jist {
     cfg: JistConfig,
@@ -64,14 +66,16 @@ pub struct Jist {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct JistConfig {
-    /// Seed of the exploration and the IK restarts. Default: 0.
+    /// Seed of the exploration and the shortcuts. Default: 0.
     pub seed: u64,
     /// The navigation function. Default: `NavigationConfig::default()`.
     pub navigation: NavigationConfig,
-    /// Grasps grown a tree from, in score order, of those reachable at both ends. Default: 6.
-    pub max_grasps: usize,
-    /// Extensions of one grasp's tree. Default: 1500.
+    /// Extensions of one tree before giving up. Default: 4000.
     pub max_iterations: usize,
+    /// Work budget: extensions of all the trees of one call (the whole path's and decouple's
+    /// halves'); once spent, no further half is planned and a call without a plan fails with
+    /// `FailureReason::WorkBudget`. Default: 40 000.
+    pub max_total_iterations: usize,
     /// Largest translation of the object in one extension, m. Default: 0.02.
     pub step: Real,
     /// Largest rotation of the object in one extension, rad. Default: 0.1.
@@ -87,19 +91,17 @@ pub struct JistConfig {
     pub connect_translation: Real,
     /// A node this near the goal in rotation (rad) tries the last stretch. Default: 0.3.
     pub connect_rotation: Real,
-    /// Damping of the least-squares steering, (m or rad) squared. Default: 1e-3.
-    pub damping: Real,
-    /// Largest change of any joint in one extension, rad or m. Default: 0.1.
-    pub max_joint_step: Real,
-    /// Damped-least-squares iterations of one extension. Default: 4.
-    pub steer_iterations: usize,
-    /// IK at the ends and along the last stretch. Default: `IkConfig::default()` with 10
-    /// restarts.
-    pub ik: IkConfig,
-    /// The validation; its object part is also the check of the tree's object motions, its arm
-    /// part the check of the tree's arm motions. Default: `PlanValidationConfig::default()`.
+    /// Shortcut attempts on the path found. Default: 200.
+    pub shortcut_attempts: usize,
+    /// A shortcut must keep at least the smaller of this and the smallest clearance of the
+    /// stretch it replaces, m. Default: 0.01.
+    pub safe_clearance: Real,
+    /// OManip. Default: `OManipConfig::default()`.
+    pub omanip: OManipConfig,
+    /// The validation; its object part is also the tree's motion check. Default:
+    /// `PlanValidationConfig::default()`.
     pub validation: PlanValidationConfig,
-    /// RMP smoothing of the segment. Default: true.
+    /// RMP smoothing of each segment after OManip. Default: true.
     pub smoothing: bool,
     /// The smoother. Default: `RmpConfig::default()`.
     pub rmp: RmpConfig,
@@ -110,8 +112,8 @@ impl Default for JistConfig {
         JistConfig {
             seed: 0,
             navigation: NavigationConfig::default(),
-            max_grasps: 6,
-            max_iterations: 1500,
+            max_iterations: 4000,
+            max_total_iterations: 40_000,
             step: 0.02,
             rotation_step: 0.1,
             lookahead: 0.05,
@@ -119,10 +121,9 @@ impl Default for JistConfig {
             rotation_weight: 0.1,
             connect_translation: 0.06,
             connect_rotation: 0.3,
-            damping: 1e-3,
-            max_joint_step: 0.1,
-            steer_iterations: 4,
-            ik: IkConfig { restarts: 10, ..IkConfig::default() },
+            shortcut_attempts: 200,
+            safe_clearance: 0.01,
+            omanip: OManipConfig::default(),
             validation: PlanValidationConfig::default(),
             smoothing: true,
             rmp: RmpConfig::default(),
@@ -142,11 +143,8 @@ impl JistConfig {
             ("lookahead", self.lookahead),
             ("connect_translation", self.connect_translation),
             ("connect_rotation", self.connect_rotation),
-            ("damping", self.damping),
-            ("max_joint_step", self.max_joint_step),
             ("validation.object.max_translation_step", object.max_translation_step),
             ("validation.object.max_rotation_step", object.max_rotation_step),
-            ("validation.arm.resolution", self.validation.arm.resolution),
         ] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(invalid(what, value, "must be positive"));
@@ -164,16 +162,18 @@ impl JistConfig {
                 return Err(invalid(what, value, "must be in [0, 1] (a weight: at least 0)"));
             }
         }
+        if !(self.safe_clearance.is_finite() && self.safe_clearance >= 0.0) {
+            return Err(invalid("safe_clearance", self.safe_clearance, "must be at least 0"));
+        }
         for (what, value) in [
-            ("max_grasps", self.max_grasps),
             ("max_iterations", self.max_iterations),
-            ("steer_iterations", self.steer_iterations),
+            ("max_total_iterations", self.max_total_iterations),
         ] {
             if value == 0 {
                 return Err(invalid(what, 0.0, "must be at least 1"));
             }
         }
-        Ok(())
+        self.omanip.check()
     }
 }
 
@@ -188,6 +188,19 @@ impl Jist {
     pub fn config(&self) -> &JistConfig {
         &self.cfg
     }
+}
+
+/// An object path of [`object_path`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct JistPath {
+    /// From the start to the goal; empty when the tree did not reach the goal.
+    pub poses: Vec<Pose>,
+    /// Extensions made.
+    pub iterations: usize,
+    /// Nodes of the tree.
+    pub nodes: usize,
+    /// The smallest distance (m) from a node to the goal's position.
+    pub gap: Real,
 }
 
 impl Planner for Jist {
@@ -210,68 +223,115 @@ impl Planner for Jist {
             return Ok(refused);
         }
         let mut stats = PlanStats::default();
-        let (scene, object) = (problem.scene(), problem.object());
-        let nav_started = Instant::now();
+        let space = ObjectSpace::new(problem, &cfg.validation.object);
+        let path_started = Instant::now();
         let (start, goal) = (problem.start(), problem.goal());
-        let nav = NavigationFunction::new(
+        let [lifted_start, lifted_goal] = lifted_ends(problem, cfg.omanip.lift_height);
+        let (from, to) =
+            (lifted_start.as_ref().unwrap_or(start), lifted_goal.as_ref().unwrap_or(goal));
+        let (scene, object) = (problem.scene(), problem.object());
+        let grid = NavigationFunction::new(
             scene,
             object,
-            &start.position().into(),
-            &goal.position().into(),
+            &from.position().into(),
+            &to.position().into(),
             &cfg.navigation,
         );
-        stats.timings.flow_s = nav_started.elapsed().as_secs_f64();
-        let tree_started = Instant::now();
-        let mut ctx = Ctx {
-            problem,
-            cfg,
-            space: ObjectSpace::new(problem, &cfg.validation.object),
-            nav,
-            rng: ChaCha8Rng::seed_from_u64(cfg.seed),
-            ik_ws: IkWorkspace::new(problem.robot()),
-            collision_ws: CollisionWorkspace::new(problem.robot()),
-            base_from_world: scene.world_from_base.inverse(),
-            deadline,
-            timed_out: false,
-        };
-        let mut grown = 0;
-        let mut found = None;
-        for grasp in 0..problem.grasps().len() {
-            if grown >= cfg.max_grasps || Instant::now() > deadline {
-                ctx.timed_out |= Instant::now() > deadline;
-                break;
-            }
-            let Some((q_start, _q_goal)) = ctx.ends(grasp) else {
-                stats.omanip.unreachable += 1;
-                continue;
+        let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+        let top_max = cfg.max_iterations.min(cfg.max_total_iterations);
+        let mut path = object_path(&space, &grid, from, to, cfg, top_max, &mut rng, deadline);
+        let mut iterations = path.iterations;
+        let met = !path.poses.is_empty();
+        stats.flow = Some(FlowStats {
+            stop: if met { FlowStop::Met } else { FlowStop::StepLimit },
+            steps: path.iterations,
+            poses: path.poses.len(),
+            gap: path.gap,
+        });
+        if !met {
+            stats.timings.flow_s = path_started.elapsed().as_secs_f64();
+            let reason = if Instant::now() > deadline {
+                FailureReason::TimeLimit { elapsed_s: started.elapsed().as_secs_f64() }
+            } else if path.iterations >= cfg.max_total_iterations {
+                FailureReason::WorkBudget {
+                    budget: Budget::TreeIterations,
+                    limit: cfg.max_total_iterations,
+                }
+            } else {
+                FailureReason::ObjectPath { stop: FlowStop::StepLimit, gap: path.gap }
             };
-            grown += 1;
-            stats.omanip.grasps_tried += 1;
-            let (segment, nodes) = ctx.grow(grasp, q_start);
-            stats.omanip.waypoints += nodes;
-            if let Some(segment) = segment {
-                found = Some(segment);
-                break;
-            }
-            stats.omanip.collisions += 1;
+            return Ok(tail.fail(reason, stats));
         }
-        stats.timings.omanip_s = tree_started.elapsed().as_secs_f64();
-        match found {
-            Some(segment) => Ok(tail.finish(problem, vec![segment], Vec::new(), stats)),
-            None if ctx.timed_out => {
-                let elapsed_s = started.elapsed().as_secs_f64();
-                Ok(tail.fail(FailureReason::TimeLimit { elapsed_s }, stats))
+        shortcut_path(
+            &space,
+            &mut path.poses,
+            cfg.shortcut_attempts,
+            cfg.safe_clearance,
+            &mut rng,
+            deadline,
+        );
+        if let Some(flow) = &mut stats.flow {
+            flow.poses = path.poses.len();
+        }
+        let top_path = path_started.elapsed();
+        // Decouple's halves by the same tree, the grid retargeted to each half's goal (cached
+        // by the goal's cell: halves share their ends).
+        let omanip_started = Instant::now();
+        let mut half_paths = Duration::ZERO;
+        let mut halves = 0u64;
+        let mut spent = false;
+        let mut navs: HashMap<[u64; 3], NavigationFunction> = HashMap::new();
+        let mut replan = |a: &Pose, b: &Pose| {
+            let left = cfg.max_total_iterations.saturating_sub(iterations);
+            if left == 0 {
+                spent = true;
+                return None;
             }
-            None => Ok(tail.fail(FailureReason::NoArmMotion { max_depth: 0 }, stats)),
+            let t = Instant::now();
+            halves += 1;
+            let key = [b.x, b.y, b.z].map(Real::to_bits);
+            let nav = navs.entry(key).or_insert_with(|| {
+                grid.retarget(&a.position().into(), &b.position().into(), &cfg.navigation)
+            });
+            let mut rng = ChaCha8Rng::seed_from_u64(derived_seed(cfg.seed, halves));
+            let max = cfg.max_iterations.min(left);
+            let mut half = object_path(&space, nav, a, b, cfg, max, &mut rng, deadline);
+            iterations += half.iterations;
+            let res = (!half.poses.is_empty()).then(|| {
+                let (attempts, safe) = (cfg.shortcut_attempts, cfg.safe_clearance);
+                shortcut_path(&space, &mut half.poses, attempts, safe, &mut rng, deadline);
+                half.poses
+            });
+            half_paths += t.elapsed();
+            res
+        };
+        let poses = splice(start, lifted_start.is_some(), path.poses, goal, lifted_goal.is_some());
+        let outcome = omanip(problem, &poses, &mut replan, &cfg.omanip, deadline)?;
+        stats.timings.flow_s = (top_path + half_paths).as_secs_f64();
+        stats.timings.omanip_s = omanip_started.elapsed().saturating_sub(half_paths).as_secs_f64();
+        match outcome {
+            OManipOutcome::Solved(solution) => {
+                stats.omanip = solution.stats;
+                Ok(tail.finish(problem, solution.segments, solution.regrasps, stats))
+            }
+            OManipOutcome::Failed(mut f) => {
+                stats.omanip = f.stats;
+                // No arm motion after the trees' budget ran out: the budget decided it.
+                if spent && matches!(f.reason, FailureReason::NoArmMotion { .. }) {
+                    f.reason = FailureReason::WorkBudget {
+                        budget: Budget::TreeIterations,
+                        limit: cfg.max_total_iterations,
+                    };
+                }
+                Ok(tail.fail(f.reason, stats))
+            }
         }
     }
 }
 
-/// A node of the joint-space tree.
+/// A node of the tree.
 #[derive(Debug, Clone)]
 struct Node {
-    q: Vec<Real>,
-    /// The object pose the arm holds it at (FK).
     pose: Pose,
     parent: usize,
     /// The heuristic: cost-to-go plus the weighted rotation to the goal.
@@ -279,278 +339,108 @@ struct Node {
     tries: u32,
 }
 
-struct Ctx<'c, 'a> {
-    problem: &'c Problem<'a>,
-    cfg: &'c JistConfig,
-    space: ObjectSpace<'c, 'a>,
-    nav: NavigationFunction,
-    rng: ChaCha8Rng,
-    ik_ws: IkWorkspace,
-    collision_ws: CollisionWorkspace,
-    base_from_world: Isometry3<Real>,
+/// The guided tree (see the module docs) from `start` to `goal` in `space`, guided by `nav`
+/// (a navigation function with its goal at `goal`'s position), at most `max_iterations`
+/// extensions or until `deadline`. Both ends must be valid poses; an invalid end gives an
+/// empty path.
+#[allow(clippy::too_many_arguments, reason = "the search's inputs, each used")]
+pub fn object_path(
+    space: &ObjectSpace<'_, '_>,
+    nav: &NavigationFunction,
+    start: &Pose,
+    goal: &Pose,
+    cfg: &JistConfig,
+    max_iterations: usize,
+    rng: &mut impl Rng,
     deadline: Instant,
-    timed_out: bool,
-}
-
-impl Ctx<'_, '_> {
-    /// Collision-free configurations holding the object with `grasp` at the start and goal.
-    fn ends(&mut self, grasp: usize) -> Option<(Vec<Real>, Vec<Real>)> {
-        let (start, goal) = (*self.problem.start(), *self.problem.goal());
-        let home = self.problem.robot().home();
-        let q_goal = self.free_ik(grasp, &goal, &home)?;
-        let q_start =
-            self.free_ik(grasp, &start, &home).or_else(|| self.free_ik(grasp, &start, &q_goal))?;
-        Some((q_start, q_goal))
-    }
-
-    /// `base_from_tool` that holds the object at `pose` with `grasp`.
-    fn tool_target(&self, grasp: usize, pose: &Pose) -> Isometry3<Real> {
-        self.base_from_world * pose.to_isometry() * self.problem.grasps()[grasp].obj_from_grasp
-    }
-
-    /// The object pose the tool at `base_from_tool` holds it at with `grasp`.
-    fn object_pose(&self, grasp: usize, base_from_tool: &Isometry3<Real>) -> Pose {
-        let world_from_obj = self.problem.scene().world_from_base
-            * base_from_tool
-            * self.problem.grasps()[grasp].obj_from_grasp.inverse();
-        Pose::from_isometry(&world_from_obj)
-    }
-
-    fn free_ik(&mut self, grasp: usize, pose: &Pose, seed: &[Real]) -> Option<Vec<Real>> {
-        let robot = self.problem.robot();
-        let target = self.tool_target(grasp, pose);
-        let mut q = vec![0.0; robot.dof()];
-        let report = ik::solve_with(
-            robot,
-            &target,
-            seed,
-            &self.cfg.ik,
-            &mut self.rng,
-            &mut self.ik_ws,
-            &mut q,
-        );
-        let attached = attached(self.problem, grasp);
-        let free = report.solved
-            && check_q(
-                robot,
-                self.problem.scene(),
-                &q,
-                Some(&attached),
-                &self.cfg.validation.arm.collision,
-                &mut self.collision_ws,
-            )
-            .is_none();
-        free.then_some(q)
-    }
-
-    fn heuristic(&self, pose: &Pose) -> Real {
-        let goal = self.problem.goal();
-        let position = self.nav.value(&pose.position().into());
+) -> JistPath {
+    let heuristic = |pose: &Pose| {
+        let position = nav.value(&pose.position().into());
         let position = if position.is_finite() {
             position
         } else {
             // Off the grid's reach: the straight distance, at the highest cell cost.
-            (1.0 + self.cfg.navigation.clearance_weight) * pose.translation_distance(goal) + 1.0
+            (1.0 + cfg.navigation.clearance_weight) * pose.translation_distance(goal) + 1.0
         };
-        position + self.cfg.rotation_weight * pose.rotation_angle(goal)
+        position + cfg.rotation_weight * pose.rotation_angle(goal)
+    };
+    let mut gap = start.translation_distance(goal);
+    if !space.is_valid(start) || !space.is_valid(goal) {
+        return JistPath { poses: Vec::new(), iterations: 0, nodes: 1, gap };
     }
-
-    /// Grows the tree of `grasp` from `q_start`: the segment when it reaches the goal, and the
-    /// number of nodes.
-    fn grow(&mut self, grasp: usize, q_start: Vec<Real>) -> (Option<Segment>, usize) {
-        let robot = self.problem.robot();
-        let goal = *self.problem.goal();
-        let w = self.space.metric().rot_weight;
-        let root_pose = self.object_pose(grasp, &pomnetf_kinematics::tool_pose(robot, &q_start));
-        let mut nodes = vec![Node {
-            q: q_start,
-            pose: root_pose,
-            parent: 0,
-            h: self.heuristic(&root_pose),
-            tries: 0,
-        }];
-        let mut nn = PoseTree::new(w);
-        nn.add(&root_pose);
-        if let Some(segment) = self.connect(grasp, &nodes, 0) {
-            return (Some(segment), 1);
+    if space.motion(start, goal).is_some() {
+        return JistPath { poses: vec![*start, *goal], iterations: 0, nodes: 1, gap: 0.0 };
+    }
+    let w = space.metric().rot_weight;
+    let mut nodes = vec![Node { pose: *start, parent: 0, h: heuristic(start), tries: 0 }];
+    let mut nn = PoseTree::new(w);
+    nn.add(start);
+    for iteration in 0..max_iterations {
+        if iteration % 8 == 0 && Instant::now() > deadline {
+            return JistPath { poses: Vec::new(), iterations: iteration, nodes: nodes.len(), gap };
         }
-        let mut frames = vec![Isometry3::identity(); robot.n_frames()];
-        let mut jacobian = Matrix6xX::zeros(robot.dof());
-        for iteration in 0..self.cfg.max_iterations {
-            if iteration % 8 == 0 && Instant::now() > self.deadline {
-                self.timed_out = true;
-                return (None, nodes.len());
-            }
-            let (from, target) = if self.rng.random::<Real>() < self.cfg.explore {
-                let random = uniform_pose(&self.problem.scene().workspace, &mut self.rng);
-                let (near, _) = nn.nearest(&random).expect("the tree has its root");
-                let on_arc = nodes[near].pose.interpolate(&goal, self.rng.random());
-                (near, Pose { x: random.x, y: random.y, z: random.z, ..on_arc })
-            } else {
-                let penalty = self.cfg.step;
-                let best = (0..nodes.len())
-                    .min_by(|&a, &b| {
-                        let (na, nb) = (&nodes[a], &nodes[b]);
-                        (na.h + penalty * na.tries as Real)
-                            .total_cmp(&(nb.h + penalty * nb.tries as Real))
-                    })
-                    .expect("the tree has its root");
-                (best, self.guided_target(&nodes[best]))
-            };
-            nodes[from].tries += 1;
-            let pose_from = nodes[from].pose;
-            let Some(q_new) =
-                self.steer(grasp, &nodes[from].q, &pose_from, &target, &mut frames, &mut jacobian)
-            else {
-                continue;
-            };
-            let pose_new = self.object_pose(grasp, &pomnetf_kinematics::tool_pose(robot, &q_new));
-            if !self.space.is_valid(&pose_new) || self.space.motion(&pose_from, &pose_new).is_none()
-            {
-                continue;
-            }
-            let attached = attached(self.problem, grasp);
-            let edge = [nodes[from].q.clone(), q_new.clone()];
-            if !check_joint_path(
-                robot,
-                self.problem.scene(),
-                &edge,
-                Some(&attached),
-                &self.cfg.validation.arm,
-            )
-            .is_valid()
-            {
-                continue;
-            }
-            let h = self.heuristic(&pose_new);
-            nodes.push(Node { q: q_new, pose: pose_new, parent: from, h, tries: 0 });
-            nn.add(&pose_new);
-            let new = nodes.len() - 1;
-            let near_goal = pose_new.translation_distance(&goal) <= self.cfg.connect_translation
-                && pose_new.rotation_angle(&goal) <= self.cfg.connect_rotation;
-            if near_goal && let Some(segment) = self.connect(grasp, &nodes, new) {
-                return (Some(segment), nodes.len());
-            }
+        let (from, target) = if rng.random::<Real>() < cfg.explore {
+            let random = uniform_pose(&space.problem().scene().workspace, rng);
+            let (near, _) = nn.nearest(&random).expect("the tree has its root");
+            let on_arc = nodes[near].pose.interpolate(goal, rng.random());
+            (near, Pose { x: random.x, y: random.y, z: random.z, ..on_arc })
+        } else {
+            let penalty = cfg.step;
+            let score = |n: &Node| n.h + penalty * n.tries as Real;
+            let best = (0..nodes.len())
+                .min_by(|&a, &b| score(&nodes[a]).total_cmp(&score(&nodes[b])))
+                .expect("the tree has its root");
+            (best, guided_target(nav, &nodes[best], goal, cfg, rng))
+        };
+        nodes[from].tries += 1;
+        let pose_from = nodes[from].pose;
+        let (t, r) = (pose_from.translation_distance(&target), pose_from.rotation_angle(&target));
+        if t == 0.0 && r == 0.0 {
+            continue;
         }
-        (None, nodes.len())
-    }
-
-    /// The guided target of an extension from `node`: a lookahead point on the navigation
-    /// function's descent, noised by the node's tries, and a rotation step toward the goal's.
-    fn guided_target(&mut self, node: &Node) -> Pose {
-        let goal = *self.problem.goal();
-        let p = node.pose.position();
-        let ahead = self
-            .nav
-            .lookahead(&p.into(), self.cfg.lookahead)
-            .map_or_else(|| goal.position(), |a| a.coords);
-        let noise = self.cfg.step * (node.tries.min(8) as Real) * 0.5;
-        let ahead = ahead
-            + nalgebra::Vector3::from_fn(|_, _| noise * (2.0 * self.rng.random::<Real>() - 1.0));
-        let angle = node.pose.rotation_angle(&goal);
-        let s = if angle > 0.0 { (self.cfg.rotation_step / angle).min(1.0) } else { 1.0 };
-        let rotated = node.pose.interpolate(&goal, s);
-        Pose { x: ahead.x, y: ahead.y, z: ahead.z, ..rotated }
-    }
-
-    /// Damped-least-squares steering of the arm from `q` (holding the object at `from`) toward
-    /// the object at `target`, clamped to one step; `None` when it does not move.
-    fn steer(
-        &self,
-        grasp: usize,
-        q: &[Real],
-        from: &Pose,
-        target: &Pose,
-        frames: &mut [Isometry3<Real>],
-        jacobian: &mut Matrix6xX<Real>,
-    ) -> Option<Vec<Real>> {
-        let robot = self.problem.robot();
-        let cfg = self.cfg;
-        let (t, r) = (from.translation_distance(target), from.rotation_angle(target));
         let s = (cfg.step / t.max(1e-12)).min(cfg.rotation_step / r.max(1e-12)).min(1.0);
-        let clamped = from.interpolate(target, s);
-        let want = self.tool_target(grasp, &clamped);
-        let mut q = q.to_vec();
-        let per_iteration = cfg.max_joint_step / cfg.steer_iterations as Real;
-        let mut moved = 0.0;
-        for _ in 0..cfg.steer_iterations {
-            fk_into(robot, &q, frames);
-            let tool = frames[robot.tool()];
-            let e_p = want.translation.vector - tool.translation.vector;
-            let e_r = (want.rotation * tool.rotation.inverse()).scaled_axis();
-            if e_p.norm() < 1e-4 && e_r.norm() < 1e-3 {
-                break;
-            }
-            jacobian_into(robot, frames, jacobian);
-            let e = Vector6::new(e_p.x, e_p.y, e_p.z, e_r.x, e_r.y, e_r.z);
-            let a: Matrix6<Real> =
-                &*jacobian * jacobian.transpose() + Matrix6::identity() * cfg.damping;
-            let x = a.cholesky()?.solve(&e);
-            let mut dq = jacobian.transpose() * x;
-            let largest = dq.amax();
-            if largest > per_iteration {
-                dq *= per_iteration / largest;
-            }
-            for (v, d) in q.iter_mut().zip(dq.iter()) {
-                *v += d;
-            }
-            robot.clamp(&mut q);
-            moved += dq.amax();
+        let pose_new = pose_from.interpolate(&target, s);
+        if !space.is_valid(&pose_new) || space.motion(&pose_from, &pose_new).is_none() {
+            continue;
         }
-        (moved > 1e-9).then_some(q)
+        nodes.push(Node { pose: pose_new, parent: from, h: heuristic(&pose_new), tries: 0 });
+        nn.add(&pose_new);
+        gap = gap.min(pose_new.translation_distance(goal));
+        let near_goal = pose_new.translation_distance(goal) <= cfg.connect_translation
+            && pose_new.rotation_angle(goal) <= cfg.connect_rotation;
+        if near_goal && space.motion(&pose_new, goal).is_some() {
+            let mut branch = vec![nodes.len() - 1];
+            while *branch.last().expect("non-empty") != 0 {
+                branch.push(nodes[*branch.last().expect("non-empty")].parent);
+            }
+            let mut poses: Vec<Pose> = branch.iter().rev().map(|&k| nodes[k].pose).collect();
+            poses.push(*goal);
+            poses[0] = *start;
+            return JistPath { poses, iterations: iteration + 1, nodes: nodes.len(), gap: 0.0 };
+        }
     }
-
-    /// The straight last stretch from node `i` to the goal by trajectory IK: the whole segment
-    /// when it passes the checks.
-    fn connect(&mut self, grasp: usize, nodes: &[Node], i: usize) -> Option<Segment> {
-        let problem = self.problem;
-        let (robot, scene) = (problem.robot(), problem.scene());
-        let (goal, start) = (*problem.goal(), *problem.start());
-        let from = nodes[i].pose;
-        self.space.motion(&from, &goal)?;
-        let dense = densify(&[from, goal], 0.01, 0.05);
-        let targets: Vec<Isometry3<Real>> =
-            dense.iter().map(|p| self.tool_target(grasp, p)).collect();
-        let trajectory =
-            ik::solve_trajectory(robot, &targets, &nodes[i].q, &self.cfg.ik, 0.3).ok()?;
-        let TrajectoryOutcome::Solved(last) = trajectory else { return None };
-        let attached = attached(self.problem, grasp);
-        if let PathCheck::Invalid(_) =
-            check_joint_path(robot, scene, &last, Some(&attached), &self.cfg.validation.arm)
-        {
-            return None;
-        }
-        // The branch from the root to node i, then the last stretch after its first waypoint
-        // (node i's configuration, which trajectory IK starts from and may have refined).
-        let mut branch = vec![i];
-        while *branch.last().expect("non-empty") != 0 {
-            branch.push(nodes[*branch.last().expect("non-empty")].parent);
-        }
-        branch.reverse();
-        let mut object_path: Vec<Pose> = branch.iter().map(|&k| nodes[k].pose).collect();
-        let mut joint_path: Vec<Vec<Real>> = branch.iter().map(|&k| nodes[k].q.clone()).collect();
-        let join = check_joint_path(
-            robot,
-            scene,
-            &[nodes[i].q.clone(), last[0].clone()],
-            Some(&attached),
-            &self.cfg.validation.arm,
-        );
-        if !join.is_valid() {
-            return None;
-        }
-        object_path.extend_from_slice(&dense);
-        joint_path.extend_from_slice(&last);
-        object_path[0] = start;
-        *object_path.last_mut().expect("non-empty") = goal;
-        Some(Segment { grasp: problem.plan_grasp(grasp), object_path, joint_path, smoothed: false })
-    }
+    JistPath { poses: Vec::new(), iterations: max_iterations, nodes: nodes.len(), gap }
 }
 
-/// The object held by the tool with `grasp`.
-fn attached<'a>(problem: &Problem<'a>, grasp: usize) -> Attached<'a> {
-    let obj_from_grasp = problem.grasps()[grasp].obj_from_grasp;
-    Attached { object: problem.object(), tool_from_obj: obj_from_grasp.inverse() }
+/// The guided target of an extension from `node`: a lookahead point on the navigation
+/// function's descent, noised by the node's tries, and a rotation step toward the goal's.
+fn guided_target(
+    nav: &NavigationFunction,
+    node: &Node,
+    goal: &Pose,
+    cfg: &JistConfig,
+    rng: &mut impl Rng,
+) -> Pose {
+    let p = node.pose.position();
+    let ahead =
+        nav.lookahead(&p.into(), cfg.lookahead).map_or_else(|| goal.position(), |a| a.coords);
+    let noise = cfg.step * (node.tries.min(8) as Real) * 0.5;
+    let ahead =
+        ahead + nalgebra::Vector3::from_fn(|_, _| noise * (2.0 * rng.random::<Real>() - 1.0));
+    let angle = node.pose.rotation_angle(goal);
+    let s = if angle > 0.0 { (cfg.rotation_step / angle).min(1.0) } else { 1.0 };
+    let rotated = node.pose.interpolate(goal, s);
+    Pose { x: ahead.x, y: ahead.y, z: ahead.z, ..rotated }
 }
 
 #[cfg(test)]

@@ -6,13 +6,15 @@
 )]
 
 pub mod jist;
+pub mod jist_arm;
 pub mod navigation;
 
 pub mod nn;
 pub mod rrt_connect;
 pub mod space;
 
-pub use jist::{Jist, JistConfig};
+pub use jist::{Jist, JistConfig, JistPath};
+pub use jist_arm::{JistArm, JistArmConfig};
 pub use navigation::{NavigationConfig, NavigationFunction};
 pub use nn::PoseTree;
 pub use rrt_connect::{RrtConnect, RrtConnectConfig, RrtPath, RrtStop};

@@ -95,6 +95,37 @@ impl NavigationFunction {
             }
             res.clearance[index] = best - inflate;
         }
+        res.solve(start, goal, cfg);
+        res
+    }
+
+    /// The same grid (its clearances are the scene's and the object's) with Dijkstra from
+    /// another `goal`, `start` kept free: the navigation function of another query of the same
+    /// object in the same scene, without recomputing the clearances.
+    pub fn retarget(
+        &self,
+        start: &Point3<Real>,
+        goal: &Point3<Real>,
+        cfg: &NavigationConfig,
+    ) -> NavigationFunction {
+        let n = self.clearance.len();
+        let mut res = NavigationFunction {
+            min: self.min,
+            cell: self.cell,
+            dims: self.dims,
+            clearance: self.clearance.clone(),
+            cost_to_go: vec![Real::INFINITY; n],
+            next: (0..n as u32).collect(),
+            goal: *goal,
+        };
+        res.solve(start, goal, cfg);
+        res
+    }
+
+    /// Dijkstra from `goal` over the free cells (`start`'s and `goal`'s always free).
+    fn solve(&mut self, start: &Point3<Real>, goal: &Point3<Real>, cfg: &NavigationConfig) {
+        let res = self;
+        let cell = res.cell;
         let cost =
             |c: Real| 1.0 + cfg.clearance_weight * (1.0 - c / cfg.clearance_scale).clamp(0.0, 1.0);
         let (start_cell, goal_cell) = (res.cell_of(start), res.cell_of(goal));
@@ -119,7 +150,7 @@ impl NavigationFunction {
                     continue;
                 }
                 let v = res.index(x as usize, y as usize, z as usize);
-                if !free(&res, v) {
+                if !free(res, v) {
                     continue;
                 }
                 let dv = du + length * cell * 0.5 * (cu + cost(res.clearance[v]));
@@ -131,7 +162,6 @@ impl NavigationFunction {
                 }
             }
         }
-        res
     }
 
     /// The cost-to-go of position `p` (its cell's), m weighted by the clearance cost; infinite

@@ -20,9 +20,10 @@
 //!   [`RrtConnectConfig::uniform_rotation`] of them, otherwise on the shortest arc between the
 //!   start's and the goal's rotations. OManip has to carry the object along the path with one
 //!   grasp where it can, and random detours in rotation make that harder for nothing.
-//! - Deterministic for a seed: the RNG is `ChaCha8Rng::seed_from_u64(seed)`, and the runs stop on
-//!   an iteration cap before the time limit in normal cases; only a run cut by the deadline
-//!   depends on the clock.
+//! - Deterministic for a seed: the RNG is `ChaCha8Rng::seed_from_u64(seed)`, and a call stops on
+//!   its work budgets (each tree's [`RrtConnectConfig::max_iterations`], all trees'
+//!   [`RrtConnectConfig::max_total_iterations`], OManip's) before the time limit, which is a
+//!   safety net: only a run cut by the deadline depends on the clock.
 //! - Decouple's halves (OManip) are planned by RRT-Connect too, with seeds derived from the
 //!   planner's.
 
@@ -31,8 +32,9 @@ use std::time::{Duration, Instant};
 use pomnetf_geometry::sample::uniform_pose;
 use pomnetf_geometry::{Pose, Real};
 use pomnetf_plan::{
-    Error, FailureReason, FlowStats, FlowStop, OManipConfig, OManipOutcome, PlanOutcome, PlanStats,
-    PlanValidationConfig, Planner, Problem, Result, RmpConfig, lifted_ends, omanip, splice,
+    Budget, Error, FailureReason, FlowStats, FlowStop, OManipConfig, OManipOutcome, PlanOutcome,
+    PlanStats, PlanValidationConfig, Planner, Problem, Result, RmpConfig, lifted_ends, omanip,
+    splice,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -54,8 +56,13 @@ pub struct RrtConnect {
 pub struct RrtConnectConfig {
     /// Seed of the sampler and the shortcuts. Default: 0.
     pub seed: u64,
-    /// Iterations (one extension and one connection each) before giving up. Default: 20 000.
+    /// Iterations (one extension and one connection each) of one tree before giving up.
+    /// Default: 20 000.
     pub max_iterations: usize,
+    /// Work budget: iterations of all the trees of one call (the whole path's and decouple's
+    /// halves'); once spent, no further half is planned and a call without a plan fails with
+    /// `FailureReason::WorkBudget`. Default: 60 000.
+    pub max_total_iterations: usize,
     /// Largest translation of one extension, m. Default: 0.05.
     pub range: Real,
     /// Largest rotation of one extension, rad. Default: 0.25.
@@ -111,6 +118,7 @@ impl Default for RrtConnectConfig {
         RrtConnectConfig {
             seed: 0,
             max_iterations: 20_000,
+            max_total_iterations: 60_000,
             range: 0.05,
             range_rotation: 0.25,
             uniform_rotation: 0.25,
@@ -144,6 +152,9 @@ impl RrtConnectConfig {
         }
         if self.max_iterations == 0 {
             return Err(invalid("max_iterations", 0.0, "must be at least 1"));
+        }
+        if self.max_total_iterations == 0 {
+            return Err(invalid("max_total_iterations", 0.0, "must be at least 1"));
         }
         self.omanip.check()
     }
@@ -188,14 +199,16 @@ impl Planner for RrtConnect {
         // The tree joins the poses lifted off the ends that are rests (`pomnetf_plan::rest`).
         let (start, goal) = (problem.start(), problem.goal());
         let [lifted_start, lifted_goal] = lifted_ends(problem, cfg.omanip.lift_height);
-        let mut path = object_path(
+        let mut path = object_path_within(
             &space,
             lifted_start.as_ref().unwrap_or(start),
             lifted_goal.as_ref().unwrap_or(goal),
             cfg,
+            cfg.max_iterations.min(cfg.max_total_iterations),
             &mut rng,
             deadline,
         );
+        let mut iterations = path.iterations;
         let stop = match path.stop {
             RrtStop::Connected => FlowStop::Met,
             RrtStop::IterationLimit | RrtStop::TimeLimit => FlowStop::StepLimit,
@@ -215,7 +228,15 @@ impl Planner for RrtConnect {
             }
             RrtStop::IterationLimit => {
                 stats.timings.flow_s = path_started.elapsed().as_secs_f64();
-                return Ok(tail.fail(FailureReason::ObjectPath { stop, gap: path.gap }, stats));
+                let reason = if path.iterations >= cfg.max_total_iterations {
+                    FailureReason::WorkBudget {
+                        budget: Budget::TreeIterations,
+                        limit: cfg.max_total_iterations,
+                    }
+                } else {
+                    FailureReason::ObjectPath { stop, gap: path.gap }
+                };
+                return Ok(tail.fail(reason, stats));
             }
         }
         shortcut(&space, &mut path.poses, cfg, &mut rng, deadline);
@@ -227,11 +248,19 @@ impl Planner for RrtConnect {
         let omanip_started = Instant::now();
         let mut half_paths = Duration::ZERO;
         let mut halves = 0u64;
+        let mut spent = false;
         let mut replan = |a: &Pose, b: &Pose| {
+            let left = cfg.max_total_iterations.saturating_sub(iterations);
+            if left == 0 {
+                spent = true;
+                return None;
+            }
             let t = Instant::now();
             halves += 1;
             let mut rng = ChaCha8Rng::seed_from_u64(derived_seed(cfg.seed, halves));
-            let mut half = object_path(&space, a, b, cfg, &mut rng, deadline);
+            let max = cfg.max_iterations.min(left);
+            let mut half = object_path_within(&space, a, b, cfg, max, &mut rng, deadline);
+            iterations += half.iterations;
             let res = (half.stop == RrtStop::Connected).then(|| {
                 shortcut(&space, &mut half.poses, cfg, &mut rng, deadline);
                 half.poses
@@ -241,6 +270,19 @@ impl Planner for RrtConnect {
         };
         let poses = splice(start, lifted_start.is_some(), path.poses, goal, lifted_goal.is_some());
         let outcome = omanip(problem, &poses, &mut replan, &cfg.omanip, deadline)?;
+        // OManip without an arm motion after the trees' budget ran out: the budget decided it.
+        let outcome = match outcome {
+            OManipOutcome::Failed(mut f)
+                if spent && matches!(f.reason, FailureReason::NoArmMotion { .. }) =>
+            {
+                f.reason = FailureReason::WorkBudget {
+                    budget: Budget::TreeIterations,
+                    limit: cfg.max_total_iterations,
+                };
+                OManipOutcome::Failed(f)
+            }
+            other => other,
+        };
         stats.timings.flow_s = (top_path + half_paths).as_secs_f64();
         stats.timings.omanip_s = omanip_started.elapsed().saturating_sub(half_paths).as_secs_f64();
         match outcome {
@@ -264,6 +306,19 @@ pub fn object_path(
     start: &Pose,
     goal: &Pose,
     cfg: &RrtConnectConfig,
+    rng: &mut impl Rng,
+    deadline: Instant,
+) -> RrtPath {
+    object_path_within(space, start, goal, cfg, cfg.max_iterations, rng, deadline)
+}
+
+/// [`object_path`] with at most `max_iterations` iterations instead of `cfg.max_iterations`.
+pub fn object_path_within(
+    space: &ObjectSpace<'_, '_>,
+    start: &Pose,
+    goal: &Pose,
+    cfg: &RrtConnectConfig,
+    max_iterations: usize,
     rng: &mut impl Rng,
     deadline: Instant,
 ) -> RrtPath {
@@ -291,7 +346,7 @@ pub fn object_path(
         };
     }
     // `a` is the tree extended this iteration: 0 (start) on even iterations.
-    for iteration in 0..cfg.max_iterations {
+    for iteration in 0..max_iterations {
         if iteration % 8 == 0 && Instant::now() > deadline {
             return unconnected(RrtStop::TimeLimit, iteration, &trees, gap);
         }
@@ -328,7 +383,7 @@ pub fn object_path(
             };
         }
     }
-    unconnected(RrtStop::IterationLimit, cfg.max_iterations, &trees, gap)
+    unconnected(RrtStop::IterationLimit, max_iterations, &trees, gap)
 }
 
 /// Random shortcuts of `path` (see the module docs), `cfg.shortcut_attempts` of them or until
@@ -340,13 +395,27 @@ pub fn shortcut(
     rng: &mut impl Rng,
     deadline: Instant,
 ) -> usize {
+    shortcut_path(space, path, cfg.shortcut_attempts, cfg.safe_clearance, rng, deadline)
+}
+
+/// [`shortcut`] with its settings given: `attempts` random shortcuts that shorten the path and
+/// keep at least the smaller of `safe_clearance` and the smallest clearance of the stretch
+/// they replace.
+pub fn shortcut_path(
+    space: &ObjectSpace<'_, '_>,
+    path: &mut Vec<Pose>,
+    attempts: usize,
+    safe_clearance: Real,
+    rng: &mut impl Rng,
+    deadline: Instant,
+) -> usize {
     let metric = *space.metric();
     // The smallest clearance of each edge (0 for one that does not check: it is never kept
     // for its clearance).
     let mut clearance: Vec<Real> =
         path.windows(2).map(|w| space.motion(&w[0], &w[1]).unwrap_or(0.0)).collect();
     let mut accepted = 0;
-    for attempt in 0..cfg.shortcut_attempts {
+    for attempt in 0..attempts {
         if path.len() < 3 || (attempt % 8 == 0 && Instant::now() > deadline) {
             break;
         }
@@ -357,7 +426,7 @@ pub fn shortcut(
             continue;
         }
         let keep =
-            clearance[i..j].iter().copied().fold(Real::INFINITY, Real::min).min(cfg.safe_clearance);
+            clearance[i..j].iter().copied().fold(Real::INFINITY, Real::min).min(safe_clearance);
         if let Some(c) = space.motion(&path[i], &path[j]).filter(|c| *c >= keep) {
             path.drain(i + 1..j);
             clearance.splice(i..j, [c]);
@@ -481,7 +550,7 @@ fn sample(
 }
 
 /// The seed of the `k`-th derived run (decouple's halves).
-fn derived_seed(seed: u64, k: u64) -> u64 {
+pub(crate) fn derived_seed(seed: u64, k: u64) -> u64 {
     seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15)
 }
 

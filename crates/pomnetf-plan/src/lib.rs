@@ -22,7 +22,7 @@ pub use omanip::{
     OManipConfig, OManipFailure, OManipOutcome, OManipSolution, omanip, straight_path,
 };
 pub use plan::{
-    Failure, FailureReason, FlowStats, Limits, OManipStats, PLAN_SCHEMA, Plan, PlanGrasp,
+    Budget, Failure, FailureReason, FlowStats, Limits, OManipStats, PLAN_SCHEMA, Plan, PlanGrasp,
     PlanOutcome, PlanStats, Planner, Problem, Regrasp, Segment, SmoothingStats, Timings,
 };
 pub use rest::{lift_off, lifted_ends, splice, via_lifts};

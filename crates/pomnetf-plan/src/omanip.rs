@@ -83,6 +83,11 @@
 //!   from the last waypoint's solution (the same IK branch), then from random configurations,
 //!   [`OManipConfig::first_waypoint_attempts`] tries in all. A grasp that goes on across a
 //!   junction goes on from exactly its configuration, once.
+//! - The search is bounded by work, not by the clock: before each grasp try and each decouple
+//!   it stops when the call has tried [`OManipConfig::max_grasp_tries`] grasps, solved
+//!   [`OManipConfig::max_ik_waypoints`] IK waypoints or asked [`OManipConfig::max_replans`]
+//!   object paths ([`FailureReason::WorkBudget`]). Every step is seeded, so a call gives the
+//!   same outcome on any machine; the deadline is a safety net only.
 //! - Smoothing ([`smooth`]) is a separate step after OManip, so that a planner can time it
 //!   apart; each smoothed segment is re-validated and falls back to its IK waypoints.
 
@@ -102,7 +107,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
-use crate::plan::{FailureReason, OManipStats, Problem, Regrasp, Segment, SmoothingStats};
+use crate::plan::{Budget, FailureReason, OManipStats, Problem, Regrasp, Segment, SmoothingStats};
 use crate::rest::{ProblemRests, via_lifts};
 use crate::rmp::{RmpConfig, poses_at, smooth_segment};
 use crate::transit::{TransitConfig, TransitProblem, search_transit, straight_transit};
@@ -171,6 +176,19 @@ pub struct OManipConfig {
     /// fails it would fail the plan's validation whatever the grasp. Default:
     /// `ValidationConfig::default()` (the validator's).
     pub object_check: ValidationConfig,
+    /// Work budget: grasps tried along object paths over the call (each [`OManipStats::grasps_tried`],
+    /// most refused at the ends without IK); past it the call fails with
+    /// [`FailureReason::WorkBudget`]. Default: 400 000 (the quick profile's solved plans took at
+    /// most 200 124).
+    pub max_grasp_tries: usize,
+    /// Work budget: IK waypoints solved over the call ([`OManipStats::waypoints`], the bulk of
+    /// OManip's work). Default: 400 000 (solved plans of the quick profile: at most 287 886; on
+    /// a 2-core laptop about 60 000 a second).
+    pub max_ik_waypoints: usize,
+    /// Work budget: object paths asked of the path function over the call (decouple's
+    /// halves, [`OManipStats::replans`]). Default: 2 000 (solved plans of the quick profile: at
+    /// most 1 159).
+    pub max_replans: usize,
 }
 
 /// What [`omanip`] returns.
@@ -196,7 +214,8 @@ pub struct OManipSolution {
 /// No motion along an object path.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OManipFailure {
-    /// [`FailureReason::NoGrasps`], [`FailureReason::NoArmMotion`] or
+    /// [`FailureReason::NoGrasps`], [`FailureReason::NoArmMotion`],
+    /// [`FailureReason::InvalidObjectPath`], [`FailureReason::WorkBudget`] or
     /// [`FailureReason::TimeLimit`].
     pub reason: FailureReason,
     /// Counts.
@@ -222,6 +241,9 @@ impl Default for OManipConfig {
             ik: IkConfig { restarts: 10, ..IkConfig::default() },
             path_check: PathCheckConfig::default(),
             object_check: ValidationConfig::default(),
+            max_grasp_tries: 400_000,
+            max_ik_waypoints: 400_000,
+            max_replans: 2_000,
         }
     }
 }
@@ -261,12 +283,19 @@ impl OManipConfig {
                 reason: "must be at least 1",
             });
         }
-        if self.first_waypoint_attempts == 0 {
-            return Err(Error::InvalidValue {
-                what: "omanip.first_waypoint_attempts".into(),
-                value: 0.0,
-                reason: "must be at least 1",
-            });
+        for (what, value) in [
+            ("omanip.first_waypoint_attempts", self.first_waypoint_attempts),
+            ("omanip.max_grasp_tries", self.max_grasp_tries),
+            ("omanip.max_ik_waypoints", self.max_ik_waypoints),
+            ("omanip.max_replans", self.max_replans),
+        ] {
+            if value == 0 {
+                return Err(Error::InvalidValue {
+                    what: what.into(),
+                    value: 0.0,
+                    reason: "must be at least 1",
+                });
+            }
         }
         Ok(())
     }
@@ -343,8 +372,10 @@ pub fn straight_path(start: &Pose, goal: &Pose) -> Option<Vec<Pose>> {
 
 /// OManip (see the module docs) along `path`, which runs from the problem's start to its goal;
 /// `replan(a, b)` gives the object path of a half from `a` to `b`, or `None` when it has none.
-/// Gives up with [`FailureReason::TimeLimit`] after `deadline`. Errors only on broken input (a
-/// path pose that is not finite, a robot that does not fit its IK).
+/// Gives up with [`FailureReason::WorkBudget`] when one of the config's work budgets is spent,
+/// and with [`FailureReason::TimeLimit`] after `deadline` (a safety net: the budgets make the
+/// outcome the same on every machine). Errors only on broken input (a path pose that is not
+/// finite, a robot that does not fit its IK).
 pub fn omanip(
     problem: &Problem<'_>,
     path: &[Pose],
@@ -371,6 +402,7 @@ pub fn omanip(
         deadline,
         started: Instant::now(),
         timed_out: false,
+        spent: None,
         top_failure: None,
         stats: OManipStats::default(),
         ik_ws: IkWorkspace::new(problem.robot()),
@@ -395,7 +427,7 @@ pub fn omanip(
     for limit in 0..=cfg.max_depth {
         ctx.depth_limit = limit;
         res = ctx.solve(path, None, 0)?;
-        if res.is_some() || ctx.timed_out {
+        if res.is_some() || ctx.stopped() {
             break;
         }
     }
@@ -410,6 +442,13 @@ pub fn omanip(
             reason: FailureReason::TimeLimit { elapsed_s: ctx.started.elapsed().as_secs_f64() },
             stats,
         }),
+        None if ctx.spent.is_some() => {
+            let (budget, limit) = ctx.spent.expect("checked");
+            OManipOutcome::Failed(OManipFailure {
+                reason: FailureReason::WorkBudget { budget, limit },
+                stats,
+            })
+        }
         None if ctx.top_failure.is_some() && stats.decouples == 0 => {
             let failure = ctx.top_failure.expect("checked");
             OManipOutcome::Failed(OManipFailure {
@@ -448,6 +487,8 @@ struct Ctx<'c, 'a> {
     deadline: Instant,
     started: Instant,
     timed_out: bool,
+    /// The work budget spent (and its size), if one is.
+    spent: Option<(Budget, usize)>,
     /// Why the whole path failed the object check, if it did.
     top_failure: Option<ObjectPathFailure>,
     stats: OManipStats,
@@ -502,6 +543,34 @@ impl PathKey {
 }
 
 impl Ctx<'_, '_> {
+    /// Whether the search must stop: a work budget is spent or the deadline has passed (and
+    /// notes which).
+    fn out_of_budget(&mut self) -> bool {
+        if self.stopped() {
+            return true;
+        }
+        let (cfg, stats) = (self.cfg, &self.stats);
+        for (budget, used, limit) in [
+            (Budget::GraspTries, stats.grasps_tried, cfg.max_grasp_tries),
+            (Budget::IkWaypoints, stats.waypoints, cfg.max_ik_waypoints),
+            (Budget::Replans, stats.replans, cfg.max_replans),
+        ] {
+            if used >= limit {
+                self.spent = Some((budget, limit));
+                return true;
+            }
+        }
+        if Instant::now() > self.deadline {
+            self.timed_out = true;
+        }
+        self.timed_out
+    }
+
+    /// Whether [`Ctx::out_of_budget`] has stopped the search.
+    fn stopped(&self) -> bool {
+        self.timed_out || self.spent.is_some()
+    }
+
     /// Alg. 1 on `path` (from its first pose to its last), the arm in state `held` at its start
     /// (`None` at the problem's start).
     fn solve(&mut self, path: &[Pose], held: Option<&Held>, depth: usize) -> Result<Option<Chain>> {
@@ -551,8 +620,7 @@ impl Ctx<'_, '_> {
             }
         };
         for grasp in order {
-            if Instant::now() > self.deadline {
-                self.timed_out = true;
+            if self.out_of_budget() {
                 return Ok(None);
             }
             match self.try_grasp(&dense, &base_from_obj, grasp, held, Screen::Quick)? {
@@ -562,8 +630,7 @@ impl Ctx<'_, '_> {
             }
         }
         for grasp in deferred {
-            if Instant::now() > self.deadline {
-                self.timed_out = true;
+            if self.out_of_budget() {
                 return Ok(None);
             }
             match self.try_grasp(&dense, &base_from_obj, grasp, held, Screen::Full)? {
@@ -601,8 +668,7 @@ impl Ctx<'_, '_> {
         );
         let mut tried = vec![start, goal];
         for (target, kind) in targets {
-            if Instant::now() > self.deadline {
-                self.timed_out = true;
+            if self.out_of_budget() {
                 return Ok(None);
             }
             let Some(mid) = self.rest_near(&target) else { continue };
@@ -618,7 +684,7 @@ impl Ctx<'_, '_> {
             if let Some(chain) = self.split_at(&start, &mid, &goal, held, depth)? {
                 return Ok(Some(chain));
             }
-            if self.timed_out {
+            if self.stopped() {
                 return Ok(None);
             }
         }

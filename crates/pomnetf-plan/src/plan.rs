@@ -320,11 +320,35 @@ pub enum FailureReason {
         /// The first violation.
         failure: PlanFailure,
     },
-    /// The call ran past [`Limits::time_s`].
+    /// The call ran past [`Limits::time_s`] (a safety net: the work budgets below decide
+    /// success the same way on every machine, and should stop a search long before it).
     TimeLimit {
         /// Seconds spent.
         elapsed_s: Real,
     },
+    /// The call spent one of its planner's work budgets (OManip's grasp tries, IK waypoints or
+    /// path requests; a tree's iterations) without a plan: the failure a slower machine
+    /// reaches at the same point as a faster one.
+    WorkBudget {
+        /// Which budget: `grasp-tries`, `ik-waypoints`, `replans` or `tree-iterations`.
+        budget: Budget,
+        /// Its size.
+        limit: usize,
+    },
+}
+
+/// A work budget of a planner call ([`FailureReason::WorkBudget`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Budget {
+    /// Grasps tried along object paths ([`crate::OManipConfig::max_grasp_tries`]).
+    GraspTries,
+    /// IK waypoints solved ([`crate::OManipConfig::max_ik_waypoints`]).
+    IkWaypoints,
+    /// Object paths asked of the path function ([`crate::OManipConfig::max_replans`]).
+    Replans,
+    /// Iterations of a planner's own search trees, over the call.
+    TreeIterations,
 }
 
 impl Default for Limits {

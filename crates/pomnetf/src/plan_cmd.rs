@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use clap::Args;
-use pomnetf_baselines::{Jist, JistConfig, RrtConnect, RrtConnectConfig};
+use pomnetf_baselines::{Jist, JistArm, JistArmConfig, JistConfig, RrtConnect, RrtConnectConfig};
 use pomnetf_field::eval::FieldEvaluator;
 use pomnetf_field::train::Variant;
 use pomnetf_kinematics::Robot;
@@ -42,7 +42,7 @@ pub(crate) struct PlanArgs {
     planner: PlannerArg,
     /// A TOML file of planner settings: for the field planners `[flow]`, `[omanip]`,
     /// `[validation]`, `smoothing`, `[rmp]` (see docs/formats.md); for the baselines the fields
-    /// of `RrtConnectConfig` or `JistConfig` (pomnetf-baselines).
+    /// of `RrtConnectConfig`, `JistConfig` or `JistArmConfig` (pomnetf-baselines).
     #[arg(long)]
     config: Option<PathBuf>,
     /// Seed of the grasp sampler.
@@ -73,8 +73,11 @@ enum PlannerArg {
     PNtfields,
     /// RRT-Connect in SE(3), then OManip.
     RrtConnect,
-    /// The JIST-like planner (a navigation function guiding a Jacobian-steered tree).
+    /// The JIST-based planner of Table I (a navigation function guiding a tree of object
+    /// poses, then OManip).
     Jist,
+    /// The single-grasp JIST (a Jacobian-steered tree in joint space, one grasp, no regrasp).
+    JistArm,
 }
 
 impl PlannerArg {
@@ -85,6 +88,7 @@ impl PlannerArg {
             PlannerArg::PNtfields => "p-ntfields",
             PlannerArg::RrtConnect => "rrt-connect",
             PlannerArg::Jist => "jist",
+            PlannerArg::JistArm => "jist-arm",
         }
     }
 
@@ -94,7 +98,7 @@ impl PlannerArg {
             PlannerArg::PomNetf => Some(Variant::PomNetf),
             PlannerArg::Ntfields => Some(Variant::Ntfields),
             PlannerArg::PNtfields => Some(Variant::PNtfields),
-            PlannerArg::RrtConnect | PlannerArg::Jist => None,
+            PlannerArg::RrtConnect | PlannerArg::Jist | PlannerArg::JistArm => None,
         }
     }
 }
@@ -154,7 +158,7 @@ pub(crate) fn run_plan(args: &PlanArgs) -> anyhow::Result<Value> {
     Ok(summary)
 }
 
-/// `pomnetf plan --planner rrt-connect | jist`: no checkpoint.
+/// `pomnetf plan --planner rrt-connect | jist | jist-arm`: no checkpoint.
 fn run_baseline(args: &PlanArgs) -> anyhow::Result<Value> {
     let name = args.planner.name();
     if let Some(checkpoint) = &args.checkpoint {
@@ -169,6 +173,11 @@ fn run_baseline(args: &PlanArgs) -> anyhow::Result<Value> {
             let mut cfg: RrtConnectConfig = read_config(args.config.as_deref())?;
             cfg.seed = args.seed.unwrap_or(cfg.seed);
             Box::new(RrtConnect::new(cfg)?)
+        }
+        PlannerArg::JistArm => {
+            let mut cfg: JistArmConfig = read_config(args.config.as_deref())?;
+            cfg.seed = args.seed.unwrap_or(cfg.seed);
+            Box::new(JistArm::new(cfg)?)
         }
         _ => {
             let mut cfg: JistConfig = read_config(args.config.as_deref())?;

@@ -1,7 +1,7 @@
 //! The baselines against the shared validator: solved plans validate, failures are outcomes
 //! with reasons, broken input is an error (never a panic).
 
-use pomnetf_baselines::{Jist, JistConfig, RrtConnect, RrtConnectConfig};
+use pomnetf_baselines::{Jist, JistArm, JistArmConfig, JistConfig, RrtConnect, RrtConnectConfig};
 use pomnetf_geometry::{Object, Pose, Reachability, Real, Scene};
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
 use pomnetf_kinematics::{Grasp, Robot};
@@ -27,6 +27,7 @@ fn planners() -> Vec<Box<dyn Planner>> {
     vec![
         Box::new(RrtConnect::new(RrtConnectConfig::default()).unwrap()),
         Box::new(Jist::new(JistConfig::default()).unwrap()),
+        Box::new(JistArm::new(JistArmConfig::default()).unwrap()),
     ]
 }
 

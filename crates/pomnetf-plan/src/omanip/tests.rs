@@ -198,6 +198,52 @@ fn omanip_carries_a_given_path_as_a_baseline_would() {
     assert!(omanip(&problem, &[start, nan, goal], &mut straight_path, &cfg, deadline).is_err());
 }
 
+/// The work budgets decide a failure, not the clock: the flip of the box needs a regrasp, so
+/// with too few grasp tries, IK waypoints or path requests the call stops on that budget, with
+/// an hour on the clock; and the same budget stops it at the same point every time.
+#[test]
+fn a_spent_work_budget_stops_omanip_with_its_name() {
+    use pomnetf_geometry::{Object, Scene};
+    use pomnetf_kinematics::Robot;
+    use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
+
+    let scene = Scene::builtin("tabletop").unwrap();
+    let object = Object::builtin("004_sugar_box").unwrap();
+    let robot = Robot::panda();
+    let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
+    let start = Pose::new(0.35, 0.18, 0.1, 0.0, 0.0, 0.0);
+    let goal = Pose::new(0.35, 0.18, 0.1, PI, 0.0, 0.0);
+    let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal).unwrap();
+    let deadline = Instant::now() + std::time::Duration::from_secs(3600);
+    let solved =
+        omanip(&problem, &[start, goal], &mut straight_path, &OManipConfig::default(), deadline)
+            .unwrap();
+    let OManipOutcome::Solved(solution) = solved else { panic!("{solved:?}") };
+    let used = solution.stats;
+    assert!(used.replans >= 2 && used.grasps_tried >= 2 && used.waypoints >= 2, "{used:?}");
+    for (cfg, budget, limit) in [
+        (OManipConfig { max_replans: 1, ..OManipConfig::default() }, Budget::Replans, 1),
+        (
+            OManipConfig { max_grasp_tries: used.grasps_tried / 2, ..OManipConfig::default() },
+            Budget::GraspTries,
+            used.grasps_tried / 2,
+        ),
+        (
+            OManipConfig { max_ik_waypoints: used.waypoints / 2, ..OManipConfig::default() },
+            Budget::IkWaypoints,
+            used.waypoints / 2,
+        ),
+    ] {
+        let run = || omanip(&problem, &[start, goal], &mut straight_path, &cfg, deadline).unwrap();
+        let OManipOutcome::Failed(failure) = run() else { panic!("{budget:?}: solved") };
+        assert_eq!(failure.reason, FailureReason::WorkBudget { budget, limit });
+        let OManipOutcome::Failed(again) = run() else { panic!("{budget:?}: solved") };
+        assert_eq!(again.stats, failure.stats, "{budget:?}: the same work both times");
+    }
+    let err = OManipConfig { max_ik_waypoints: 0, ..OManipConfig::default() }.check().unwrap_err();
+    assert!(err.to_string().contains("omanip.max_ik_waypoints"), "{err}");
+}
+
 #[test]
 fn grasps_with_the_hand_in_the_table_are_refused_before_ik_and_screening_loses_no_plan() {
     use pomnetf_geometry::{Object, Scene};
