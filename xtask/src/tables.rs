@@ -84,21 +84,23 @@ fn num(v: &Value, key: &str) -> Option<f64> {
     v.get(key).and_then(Value::as_f64)
 }
 
-fn pm(mean: Option<f64>, std: Option<f64>, digits: usize) -> String {
-    match (mean, std) {
-        (Some(m), Some(s)) => format!("{m:.digits$} ± {s:.digits$}"),
-        _ => "–".into(),
-    }
+/// The record's `profile` and `machine`, `?` where missing.
+fn profile_and_machine(results: &Value) -> (&str, &str) {
+    let text = |key: &str| results.get(key).and_then(Value::as_str).unwrap_or("?");
+    (text("profile"), text("machine"))
 }
 
-/// Table I as Markdown and as JSON (ours and the paper's per method and scene); checks the
-/// record's structure and sanity bounds on the way (every method of the record present in
-/// every scene, SR in [0, 100], times and lengths of solved plans positive and finite).
-pub(crate) fn table1(results: &Value) -> anyhow::Result<(String, Value)> {
+/// The record's scenes, at least one.
+fn scenes_of(results: &Value) -> anyhow::Result<&[Value]> {
     let scenes = results.get("scenes").and_then(Value::as_array).context("no `scenes`")?;
     if scenes.is_empty() {
         bail!("the record has no scenes");
     }
+    Ok(scenes)
+}
+
+/// The methods planned in any scene, in the paper's row order (others last).
+fn methods_of(scenes: &[Value]) -> anyhow::Result<Vec<String>> {
     let mut methods: Vec<String> = Vec::new();
     for s in scenes {
         for m in s.get("methods").and_then(Value::as_array).context("a scene without `methods`")? {
@@ -109,10 +111,40 @@ pub(crate) fn table1(results: &Value) -> anyhow::Result<(String, Value)> {
         }
     }
     methods.sort_by_key(|m| method_index(m).unwrap_or(usize::MAX));
+    Ok(methods)
+}
+
+/// A scene's results of one method.
+fn method_in<'a>(scene: &'a Value, method: &str) -> Option<&'a Value> {
+    scene
+        .get("methods")
+        .and_then(Value::as_array)
+        .and_then(|ms| ms.iter().find(|m| m.get("method").and_then(Value::as_str) == Some(method)))
+}
+
+fn pm(mean: Option<f64>, std: Option<f64>, digits: usize) -> String {
+    match (mean, std) {
+        (Some(m), Some(s)) => format!("{m:.digits$} ± {s:.digits$}"),
+        _ => "–".into(),
+    }
+}
+
+/// Table I as Markdown (under its own heading) and as JSON; see [`table1_body`].
+pub(crate) fn table1(results: &Value) -> anyhow::Result<(String, Value)> {
+    let (body, json) = table1_body(results)?;
+    let (profile, machine) = profile_and_machine(results);
+    Ok((format!("## Table I ({profile} profile, {machine})\n\n{body}"), json))
+}
+
+/// Table I without a heading, with the case statistics and the run's wall time below it, as
+/// Markdown and as JSON (ours and the paper's per method and scene); checks the record's
+/// structure and sanity bounds on the way (every method of the record present in every scene,
+/// SR in [0, 100], times and lengths of solved plans positive and finite).
+pub(crate) fn table1_body(results: &Value) -> anyhow::Result<(String, Value)> {
+    let scenes = scenes_of(results)?;
+    let methods = methods_of(scenes)?;
+    let (profile, machine) = profile_and_machine(results);
     let mut md = String::new();
-    let profile = results.get("profile").and_then(Value::as_str).unwrap_or("?");
-    let machine = results.get("machine").and_then(Value::as_str).unwrap_or("?");
-    writeln!(md, "## Table I ({profile} profile, {machine})\n").ok();
     let mut header = "| Method |".to_string();
     let mut rule = "|---|".to_string();
     for s in scenes {
@@ -130,12 +162,7 @@ pub(crate) fn table1(results: &Value) -> anyhow::Result<(String, Value)> {
         let mut json_cells = Vec::new();
         for s in scenes {
             let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
-            let m = s
-                .get("methods")
-                .and_then(Value::as_array)
-                .and_then(|ms| {
-                    ms.iter().find(|m| m.get("method").and_then(Value::as_str) == Some(method))
-                })
+            let m = method_in(s, method)
                 .with_context(|| format!("{scene}: no results for {method}"))?;
             let sum = m.get("summary").with_context(|| format!("{scene} {method}: no summary"))?;
             let sr = num(sum, "success_percent")
@@ -181,7 +208,7 @@ pub(crate) fn table1(results: &Value) -> anyhow::Result<(String, Value)> {
     writeln!(
         md,
         "\nOurs first, the paper's in brackets (RTX 3090 with a 16-thread i7). Time and Length \
-         are mean ± std over the solved cases; SR over all cases, seen and unseen objects."
+         are mean ± std over the solved cases; SR over all cases, seen and unseen objects.\n"
     )
     .ok();
     // What the cases ask: how far apart their ends are, how long the shortest solution.
@@ -212,7 +239,7 @@ pub(crate) fn table1(results: &Value) -> anyhow::Result<(String, Value)> {
         }));
     }
     let wall = num(results, "wall_seconds").unwrap_or(0.0);
-    writeln!(md, "This run took {:.1} min (reused artefacts cost nothing).", wall / 60.0).ok();
+    writeln!(md, "\nThis run took {:.1} min (reused artefacts cost nothing).", wall / 60.0).ok();
     let json = serde_json::json!({
         "profile": profile,
         "machine": machine,
@@ -223,12 +250,25 @@ pub(crate) fn table1(results: &Value) -> anyhow::Result<(String, Value)> {
     Ok((md, json))
 }
 
-/// Table II (training hours per field method and scene) as Markdown and JSON.
+/// Table II as Markdown (under its own heading) and as JSON; see [`table2_body`].
 pub(crate) fn table2(results: &Value) -> anyhow::Result<(String, Value)> {
-    let scenes = results.get("scenes").and_then(Value::as_array).context("no `scenes`")?;
-    let profile = results.get("profile").and_then(Value::as_str).unwrap_or("?");
-    let machine = results.get("machine").and_then(Value::as_str).unwrap_or("?");
-    let mut md = format!("## Table II: training time, hours ({profile} profile, {machine})\n\n");
+    let (body, json) = table2_body(results)?;
+    let (profile, machine) = profile_and_machine(results);
+    Ok((
+        format!("## Table II: training time, hours ({profile} profile, {machine})\n\n{body}"),
+        json,
+    ))
+}
+
+/// Table II without a heading, as Markdown and JSON: per field method and scene the measured
+/// wall time of its training (hours; `training[].seconds`, never a budget or cap), the steps
+/// it trained and the seconds per step; where a method trained fewer steps than the most any
+/// method trained in that scene, also the hours derived at that step count (its seconds per
+/// step times those steps), marked as derived; then per scene the per-step time of P-NTFields
+/// and NTFields over POM-NeTF's. The paper's hours are in brackets.
+pub(crate) fn table2_body(results: &Value) -> anyhow::Result<(String, Value)> {
+    let scenes = scenes_of(results)?;
+    let mut md = String::new();
     let mut header = "| Method |".to_string();
     let mut rule = "|---|".to_string();
     for s in scenes {
@@ -237,39 +277,144 @@ pub(crate) fn table2(results: &Value) -> anyhow::Result<(String, Value)> {
         rule.push_str("---|");
     }
     writeln!(md, "{header}\n{rule}").ok();
+    // Per scene, the training of each field method (in `METHODS` order) and the most steps.
+    let mut trainings: Vec<[Option<Training>; 3]> = Vec::new();
+    for s in scenes {
+        let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
+        let mut per_method = [None; 3];
+        for (slot, (method, _)) in per_method.iter_mut().zip(METHODS.iter()) {
+            *slot = training_of(s, scene, method)?;
+        }
+        trainings.push(per_method);
+    }
     let mut rows = Vec::new();
     for (r, (method, title)) in METHODS.iter().take(3).enumerate() {
+        if trainings.iter().all(|t| t[r].is_none()) {
+            continue;
+        }
         let mut line = format!("| {title} |");
         let mut cells = Vec::new();
-        let mut any = false;
-        for s in scenes {
+        for (s, per_method) in scenes.iter().zip(&trainings) {
             let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
-            let rec = s.get("training").and_then(Value::as_array).and_then(|t| {
-                t.iter().find(|x| x.get("method").and_then(Value::as_str) == Some(method))
-            });
             let paper = scene_index(scene).map(|c| PAPER_TABLE2[r][c]);
             let paper_text = paper.map_or(String::new(), |p| format!(" [{p:.2}]"));
-            match rec.and_then(|x| num(x, "seconds")) {
-                Some(sec) => {
-                    any = true;
-                    let steps = rec.and_then(|x| x.get("steps")).and_then(Value::as_u64);
-                    write!(line, " {:.3}{paper_text} |", sec / 3600.0).ok();
-                    cells.push(serde_json::json!({
-                        "scene": scene, "hours": sec / 3600.0, "steps": steps, "paper_hours": paper,
-                    }));
-                }
-                None => {
-                    write!(line, " –{paper_text} |").ok();
-                }
-            }
+            let Some(t) = per_method[r] else {
+                write!(line, " –{paper_text} |").ok();
+                continue;
+            };
+            let most_steps = per_method.iter().flatten().map(|t| t.steps).max().unwrap_or(t.steps);
+            let per_step = t.seconds / t.steps as f64;
+            write!(
+                line,
+                " {:.3}{paper_text}: {} steps, {per_step:.4} s/step",
+                t.seconds / 3600.0,
+                t.steps
+            )
+            .ok();
+            let derived = (t.steps < most_steps).then(|| {
+                let hours = per_step * most_steps as f64 / 3600.0;
+                write!(line, "; *derived* at {most_steps} steps: {hours:.3}").ok();
+                serde_json::json!({ "steps": most_steps, "hours": hours })
+            });
+            line.push_str(" |");
+            cells.push(serde_json::json!({
+                "scene": scene,
+                "hours": t.seconds / 3600.0,
+                "seconds": t.seconds,
+                "steps": t.steps,
+                "seconds_per_step": per_step,
+                "derived": derived,
+                "paper_hours": paper,
+            }));
         }
-        if any {
-            writeln!(md, "{line}").ok();
-            rows.push(serde_json::json!({ "method": method, "row": title, "scenes": cells }));
-        }
+        writeln!(md, "{line}").ok();
+        rows.push(serde_json::json!({ "method": method, "row": title, "scenes": cells }));
     }
-    writeln!(md, "\nOurs first (2 CPU cores here), the paper's in brackets (RTX 3090).").ok();
-    Ok((md, serde_json::json!({ "profile": profile, "machine": machine, "rows": rows })))
+    writeln!(
+        md,
+        "\nOurs first: the measured wall time of each field's training (all sessions of a \
+         resumed one), hours, on this run's machine; the paper's hours in brackets (RTX 3090). \
+         *derived*: not measured, the method's seconds per step times the most steps any method \
+         trained in that scene.\n"
+    )
+    .ok();
+    writeln!(
+        md,
+        "Seconds per step over POM-NeTF's (in brackets the ratio of the paper's hours; the paper \
+         says P-NTFields costs about twice POM-NeTF per step):\n"
+    )
+    .ok();
+    let mut ratios = Vec::new();
+    for (s, per_method) in scenes.iter().zip(&trainings) {
+        let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
+        let per_step = |r: usize| per_method[r].map(|t| t.seconds / t.steps as f64);
+        let ratio = |r: usize| match (per_step(r), per_step(0)) {
+            (Some(a), Some(b)) if b > 0.0 => Some(a / b),
+            _ => None,
+        };
+        let paper_ratio =
+            |r: usize| scene_index(scene).map(|c| PAPER_TABLE2[r][c] / PAPER_TABLE2[0][c]);
+        let text = |r: usize| {
+            let ours = ratio(r).map_or("–".to_string(), |x| format!("{x:.2}"));
+            let paper = paper_ratio(r).map_or(String::new(), |x| format!(" [{x:.2}]"));
+            format!("{ours}{paper}")
+        };
+        writeln!(
+            md,
+            "- {scene}: P-NTFields / POM-NeTF {}, NTFields / POM-NeTF {}.",
+            text(1),
+            text(2)
+        )
+        .ok();
+        ratios.push(serde_json::json!({
+            "scene": scene,
+            "p_ntfields_over_pom_netf": ratio(1),
+            "ntfields_over_pom_netf": ratio(2),
+            "paper_hours_p_ntfields_over_pom_netf": paper_ratio(1),
+            "paper_hours_ntfields_over_pom_netf": paper_ratio(2),
+        }));
+    }
+    let (profile, machine) = profile_and_machine(results);
+    let json = serde_json::json!({
+        "profile": profile, "machine": machine, "rows": rows, "per_step_ratios": ratios,
+    });
+    Ok((md, json))
+}
+
+/// One field's training, as the record gives it.
+#[derive(Debug, Clone, Copy)]
+struct Training {
+    /// Measured training wall seconds.
+    seconds: f64,
+    /// Optimizer steps, at least 1.
+    steps: u64,
+}
+
+/// The training of `method` in a scene's `training` list, checked (positive finite seconds, at
+/// least one step); `None` when the scene has none for it.
+fn training_of(s: &Value, scene: &str, method: &str) -> anyhow::Result<Option<Training>> {
+    let Some(list) = s.get("training") else { return Ok(None) };
+    let list = list.as_array().with_context(|| format!("{scene}: `training` is not a list"))?;
+    let Some((i, rec)) = list
+        .iter()
+        .enumerate()
+        .find(|(_, x)| x.get("method").and_then(Value::as_str) == Some(method))
+    else {
+        return Ok(None);
+    };
+    let seconds = num(rec, "seconds")
+        .with_context(|| format!("{scene}: `training[{i}].seconds` ({method}) missing"))?;
+    let steps = rec
+        .get("steps")
+        .and_then(Value::as_u64)
+        .with_context(|| format!("{scene}: `training[{i}].steps` ({method}) missing"))?;
+    if !(seconds.is_finite() && seconds > 0.0) {
+        bail!("{scene}: `training[{i}].seconds` ({method}) = {seconds} is not positive");
+    }
+    if steps == 0 {
+        bail!("{scene}: `training[{i}].steps` ({method}) is 0");
+    }
+    Ok(Some(Training { seconds, steps }))
 }
 
 #[cfg(test)]
