@@ -5,9 +5,18 @@
 //!   profile in the dev profile, which CI has built already), then renders the paper's Table I
 //!   with the paper's figures beside ours into `target/pomnetf/table1.{md,json}` and prints
 //!   it. `--check-plans` (always on for the smoke profile) has every stored plan checked by the
-//!   independent oracle, and the run fails when it refuses one.
+//!   independent oracle, and the run fails when it refuses one. `--record PATH` (e.g.
+//!   `data/results/table1-quick.json`, from the project root) then writes the run's record
+//!   (`record.rs`: commit, date, machine, command and the whole `results.json`); it refuses a
+//!   tree with uncommitted changes to tracked files unless `--allow-dirty`; `--note TEXT` adds
+//!   a note to it.
 //! - `reproduce-table2 [same flags]`: trains (or reuses) the field methods' fields and renders
 //!   the training hours beside the paper's into `target/pomnetf/table2.{md,json}`.
+//! - `readme [--check]`: renders README.md's results (between `<!-- results:begin -->` and
+//!   `<!-- results:end -->`) from the records in `data/results/*.json` (`readme.rs`);
+//!   `--check` fails when README.md differs.
+//! - `record --from RESULTS --commit C --command CMD --date D --out PATH [--note TEXT]`: a
+//!   record of a run made before `--record` existed, its provenance given by hand.
 //! - `bench-check [--update] [--tolerance 1.5] [--only a,b] [--rounds N]`: times the hot paths
 //!   as ratios to a calibration loop (`pomnetf-hotpaths`, dev profile) and fails when one is
 //!   more than the tolerance slower than `data/bench/baseline.json` (see `bench_check.rs`).
@@ -20,13 +29,18 @@ use std::process::{Command, ExitCode, Stdio};
 use anyhow::{Context, bail};
 
 mod bench_check;
+mod readme;
+mod record;
 mod tables;
 #[cfg(test)]
 mod tidy;
 
 const USAGE: &str = "usage: cargo xtask <reproduce-table1 | reproduce-table2> \
                      [--profile quick|smoke|paper|FILE] [--scenes a,b] [--methods a,b] \
-                     [--objects-dir DIR] [--check-plans]\n       cargo xtask bench-check [--update] \
+                     [--objects-dir DIR] [--check-plans] [--record PATH [--allow-dirty] \
+                     [--note TEXT]]\n       cargo xtask readme [--check]\n       cargo xtask \
+                     record --from RESULTS --commit C --command CMD --date D --out PATH \
+                     [--note TEXT]\n       cargo xtask bench-check [--update] \
                      [--tolerance 1.5] [--only a,b] [--rounds N] [--baseline FILE]";
 
 fn main() -> ExitCode {
@@ -36,9 +50,11 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     };
     let res = match command.as_str() {
-        "reproduce-table1" => reproduce(&args[1..], Table::One),
-        "reproduce-table2" => reproduce(&args[1..], Table::Two),
+        "reproduce-table1" => reproduce(&args, Table::One),
+        "reproduce-table2" => reproduce(&args, Table::Two),
         "bench-check" => bench_check::bench_check(&args[1..], &project_root()),
+        "readme" => readme::readme(&args[1..], &project_root()),
+        "record" => record::record_after_the_fact(&args[1..], &project_root()),
         "-h" | "--help" | "help" => {
             println!("{USAGE}");
             return ExitCode::SUCCESS;
@@ -71,6 +87,12 @@ struct Flags {
     methods: Option<String>,
     objects_dir: Option<String>,
     check_plans: bool,
+    /// Where to write the run's record (from the project root), if anywhere.
+    record: Option<String>,
+    /// Record a run of a tree with uncommitted changes (`dirty: true`).
+    allow_dirty: bool,
+    /// The record's note.
+    note: Option<String>,
 }
 
 fn parse_flags(args: &[String]) -> anyhow::Result<Flags> {
@@ -79,6 +101,10 @@ fn parse_flags(args: &[String]) -> anyhow::Result<Flags> {
     while let Some(flag) = it.next() {
         if flag == "--check-plans" {
             flags.check_plans = true;
+            continue;
+        }
+        if flag == "--allow-dirty" {
+            flags.allow_dirty = true;
             continue;
         }
         let (name, inline) = match flag.split_once('=') {
@@ -90,6 +116,8 @@ fn parse_flags(args: &[String]) -> anyhow::Result<Flags> {
             "--scenes" => &mut flags.scenes,
             "--methods" => &mut flags.methods,
             "--objects-dir" => &mut flags.objects_dir,
+            "--record" => &mut flags.record,
+            "--note" => &mut flags.note,
             _ => bail!("unknown flag `{flag}`\n{USAGE}"),
         };
         let value = match inline {
@@ -98,12 +126,32 @@ fn parse_flags(args: &[String]) -> anyhow::Result<Flags> {
         };
         *slot = Some(value);
     }
+    if flags.record.is_none() && (flags.allow_dirty || flags.note.is_some()) {
+        bail!("--allow-dirty and --note go with --record\n{USAGE}");
+    }
     Ok(flags)
 }
 
+/// `args`: the words after `cargo xtask`, the command first.
 fn reproduce(args: &[String], table: Table) -> anyhow::Result<()> {
-    let flags = parse_flags(args)?;
+    let flags = parse_flags(&args[1..])?;
     let root = project_root();
+    // The state of the checkout the run is built from, taken before it starts.
+    let provenance = match &flags.record {
+        Some(_) if table == Table::Two => bail!(
+            "--record is for reproduce-table1 (its record holds the training Table II renders)"
+        ),
+        Some(out) if !out.ends_with(".json") => {
+            bail!("--record {out}: a record is a `.json` file (`cargo xtask readme` reads those)")
+        }
+        Some(_) => Some(record::Provenance::of_checkout(
+            &root,
+            args,
+            flags.allow_dirty,
+            flags.note.clone(),
+        )?),
+        None => None,
+    };
     let profile = flags.profile.clone().unwrap_or_else(|| "quick".into());
     // CI's smoke run reuses the dev-profile dependencies its tests built; every other profile
     // measures, so it runs optimized.
@@ -154,31 +202,40 @@ fn reproduce(args: &[String], table: Table) -> anyhow::Result<()> {
     if !out.status.success() {
         bail!("{} failed ({})", bin.display(), out.status);
     }
-    let record_path = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim().to_string());
-    let text = std::fs::read_to_string(&record_path)
-        .with_context(|| format!("{}", record_path.display()))?;
-    let record: serde_json::Value = serde_json::from_str(&text)
-        .with_context(|| format!("{}: not a pomnetf-bench record", record_path.display()))?;
+    let results_path = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim().to_string());
+    let text = std::fs::read_to_string(&results_path)
+        .with_context(|| format!("{}", results_path.display()))?;
+    let results: serde_json::Value = serde_json::from_str(&text)
+        .with_context(|| format!("{}: not a pomnetf-bench record", results_path.display()))?;
     let (md, json, stem) = match table {
         Table::One => {
             let (md, json) =
-                tables::table1(&record).with_context(|| format!("{}", record_path.display()))?;
+                tables::table1(&results).with_context(|| format!("{}", results_path.display()))?;
             (md, json, "table1")
         }
         Table::Two => {
             let (md, json) =
-                tables::table2(&record).with_context(|| format!("{}", record_path.display()))?;
+                tables::table2(&results).with_context(|| format!("{}", results_path.display()))?;
             (md, json, "table2")
         }
     };
     let json = serde_json::to_string_pretty(&json).context("rendering JSON")?;
     let dir = root.join("target/pomnetf");
-    for base in [dir.clone(), record_path.parent().map(Path::to_path_buf).unwrap_or(dir.clone())] {
+    for base in [dir.clone(), results_path.parent().map(Path::to_path_buf).unwrap_or(dir.clone())] {
         write(&base.join(format!("{stem}.md")), &md)?;
         write(&base.join(format!("{stem}.json")), &json)?;
     }
     println!("{md}");
     eprintln!("[xtask] wrote {}", dir.join(format!("{stem}.{{md,json}}")).display());
+    if let (Some(out), Some(prov)) = (&flags.record, provenance) {
+        let rec =
+            record::build(results, prov).with_context(|| format!("{}", results_path.display()))?;
+        record::write(&root.join(out), &rec)?;
+        eprintln!(
+            "[xtask] wrote the record {out}; `cargo xtask readme` renders it into README.md \
+             (commit both)"
+        );
+    }
     Ok(())
 }
 
@@ -237,5 +294,11 @@ mod tests {
         assert!(parse_flags(&["--check-plans".into()]).unwrap().check_plans);
         assert!(parse_flags(&["--fast".into()]).is_err());
         assert!(parse_flags(&["--profile".into()]).is_err());
+        let args: Vec<String> =
+            ["--record", "data/results/x.json", "--allow-dirty"].map(String::from).to_vec();
+        let f = parse_flags(&args).unwrap();
+        assert_eq!(f.record.as_deref(), Some("data/results/x.json"));
+        assert!(f.allow_dirty);
+        assert!(parse_flags(&["--allow-dirty".into()]).is_err(), "--allow-dirty without --record");
     }
 }
