@@ -124,6 +124,19 @@ pub fn cached_grasps(
     cache::load_or_sample(cache_dir, object, gripper, cfg, seed)
 }
 
+/// The grasps of `object` for `seed` from the cache file in `cache_dir`, never sampled: an
+/// error naming the file when it is missing or unreadable, or when its key is not
+/// [`cache_key`] of these inputs (stale).
+pub fn stored_grasps(
+    cache_dir: &Path,
+    object: &Object,
+    gripper: &Gripper,
+    cfg: &GraspConfig,
+    seed: u64,
+) -> Result<CachedGrasps> {
+    cache::load(cache_dir, object, gripper, cfg, seed)
+}
+
 /// The hand's (tcp) pose in the world when it holds an object at `world_from_obj` with `grasp`.
 pub fn world_from_hand(world_from_obj: &Isometry3<Real>, grasp: &Grasp) -> Isometry3<Real> {
     world_from_obj * grasp.obj_from_grasp

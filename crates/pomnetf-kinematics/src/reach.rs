@@ -8,7 +8,7 @@
 //!   the thread count.
 //! - [`ReachMap::load_or_build`]: the same through an on-disk cache keyed by the robot's
 //!   digest, the scene's digest, the resolution and the other settings; a stale or unreadable
-//!   cache is rebuilt and replaced atomically.
+//!   cache is rebuilt and replaced atomically; [`ReachMap::load_cached`] reads the cache only.
 //! - [`ReachMap`] implements [`Reachability`]: the nearest node's value or the trilinear
 //!   interpolation of the eight around a position ([`Lookup`]), 0 outside the grid. The object's
 //!   orientation is not looked at: the map holds positions of the object's center.
@@ -220,6 +220,26 @@ impl ReachMap {
         let map = ReachMap::build(robot, scene, cfg, progress)?;
         map.write(&path)?;
         Ok((map, status))
+    }
+
+    /// The map from the cache file for this robot and scene in `cache_dir`, never built: an
+    /// error naming the file when it is missing or unreadable, or stale (saying what changed).
+    pub fn load_cached(
+        robot: &Robot,
+        scene: &Scene,
+        cfg: &ReachConfig,
+        cache_dir: &Path,
+    ) -> Result<ReachMap> {
+        check_config(cfg)?;
+        let path = ReachMap::cache_path(robot, scene, cache_dir);
+        let mut map = ReachMap::read(&path)?;
+        let wanted = cache_key(robot, scene, cfg);
+        if map.key != wanted {
+            let reason = format!("stale: {}", stale_reason(&map.key, &wanted));
+            return Err(Error::Cache { path, reason });
+        }
+        map.lookup = cfg.lookup;
+        Ok(map)
     }
 
     /// The cache file of a robot and scene in `cache_dir`: `reach-<scene>-<robot>.bin`.

@@ -131,6 +131,32 @@ pub(super) fn load_or_sample(
     Ok(CachedGrasps { grasps, path, status })
 }
 
+pub(super) fn load(
+    cache_dir: &Path,
+    object: &Object,
+    gripper: &Gripper,
+    cfg: &GraspConfig,
+    seed: u64,
+) -> Result<CachedGrasps> {
+    let path = cache_path(cache_dir, object);
+    let bytes = std::fs::read(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
+    let bad = |reason: String| Error::Cache { path: path.clone(), reason };
+    let file: CacheFile =
+        serde_json::from_slice(&bytes).map_err(|e| bad(format!("not a grasp cache: {e}")))?;
+    if file.schema != SCHEMA {
+        return Err(bad(format!("schema {}, this build reads {SCHEMA}", file.schema)));
+    }
+    let key = cache_key(object, gripper, cfg, seed);
+    if file.key != key {
+        return Err(bad(format!(
+            "stale: key {} for `{}`, these inputs (object, gripper, sampler, seed {seed}) have {key}",
+            file.key, file.object
+        )));
+    }
+    let grasps = file.grasps.iter().map(GraspRecord::to_grasp).collect();
+    Ok(CachedGrasps { grasps, path, status: CacheStatus::Reused })
+}
+
 impl GripperRecord {
     fn of(gripper: &Gripper) -> GripperRecord {
         let array = |v: &Vector3<Real>| [v.x, v.y, v.z];

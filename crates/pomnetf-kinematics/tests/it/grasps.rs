@@ -371,6 +371,20 @@ fn the_cache_is_reused_until_its_key_changes() {
         cached_grasps(dir.path(), &bigger, &gripper, &other_cfg, 1).unwrap().status,
         CacheStatus::Replaced
     );
+    // The read-only load: the file's grasps for its key, else an error naming the file.
+    let stored = grasp::stored_grasps(dir.path(), &bigger, &gripper, &other_cfg, 1).unwrap();
+    assert_eq!(stored.status, CacheStatus::Reused);
+    assert_eq!(
+        stored.grasps,
+        cached_grasps(dir.path(), &bigger, &gripper, &other_cfg, 1).unwrap().grasps
+    );
+    let err = grasp::stored_grasps(dir.path(), &bigger, &gripper, &other_cfg, 2).unwrap_err();
+    let err = err.to_string();
+    assert!(err.contains("block.grasps.json") && err.contains("stale"), "{err}");
+    let err = grasp::stored_grasps(dir.path(), &box_object("other", [0.04; 3]), &gripper, &cfg, 0)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("other.grasps.json"), "{err}");
     std::fs::write(&changed.path, "{ not json").unwrap();
     let repaired = cached_grasps(dir.path(), &bigger, &gripper, &other_cfg, 1).unwrap();
     assert_eq!(repaired.status, CacheStatus::Replaced);

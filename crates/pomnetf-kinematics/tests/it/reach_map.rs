@@ -135,6 +135,22 @@ fn cache_is_reused_and_rebuilt_when_robot_scene_or_resolution_change() {
     );
     let err = ReachMap::read(&dir.path().join("nothing.bin")).unwrap_err().to_string();
     assert!(err.contains("nothing.bin"), "{err}");
+
+    // The read-only load: the cached map, or an error naming the file; it never builds.
+    let (built, _) =
+        ReachMap::load_or_build(&open, &scene(0.45), &finer, dir.path(), false).unwrap();
+    let cached = ReachMap::load_cached(&open, &scene(0.45), &finer, dir.path()).unwrap();
+    assert_eq!(cached.key(), built.key());
+    assert_eq!(cached.reachable_share(), built.reachable_share());
+    let written = std::fs::metadata(&path).unwrap().modified().unwrap();
+    let err = ReachMap::load_cached(&robot, &scene(0.45), &finer, dir.path()).unwrap_err();
+    let err = err.to_string();
+    assert!(err.contains("reach-small-panda.bin") && err.contains("stale: robot changed"), "{err}");
+    assert_eq!(std::fs::metadata(&path).unwrap().modified().unwrap(), written, "not rebuilt");
+    let empty = tempfile::tempdir().unwrap();
+    let err = ReachMap::load_cached(&open, &scene(0.45), &finer, empty.path()).unwrap_err();
+    assert!(err.to_string().contains("reach-small-panda.bin"), "{err}");
+    assert!(!ReachMap::cache_path(&open, &scene(0.45), empty.path()).exists(), "nothing built");
 }
 
 #[test]
