@@ -62,25 +62,88 @@ pub fn trained_field(
     progress: bool,
 ) -> anyhow::Result<TrainedField> {
     let mut resume = false;
-    if let Ok(meta) = checkpoint::read_meta(dir) {
-        let names: Vec<&str> = objects.iter().map(|o| o.name.as_str()).collect();
-        let same = meta.scene_digest == scene.digest()
-            && meta.objects.iter().map(String::as_str).eq(names.iter().copied())
-            && meta.train == *train_cfg;
-        let finished = meta.step >= train_cfg.steps || meta.train_seconds >= train_cfg.max_seconds;
-        let data_same =
-            dataset_for_matches(scene, objects, reach, data_cfg, &dir.join("data.safetensors"));
-        if same && finished && data_same {
+    if let Some(state) = field_state(scene, objects, reach, data_cfg, train_cfg, dir) {
+        if state.reusable() {
             return Ok(TrainedField { dir: dir.to_path_buf(), report: None });
         }
         // An interrupted training of the same field goes on from its last checkpoint.
-        resume = same && data_same;
+        resume = state.same_settings && state.same_data;
     }
     std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
     let (data, _) =
         dataset_for(scene, objects, reach, data_cfg, &dir.join("data.safetensors"), progress)?;
     let report = train(scene, &data, train_cfg, dir, resume, progress)?;
     Ok(TrainedField { dir: dir.to_path_buf(), report: Some(report) })
+}
+
+/// Why the checkpoint in `dir` is not the field [`trained_field`] would reuse for these inputs
+/// (`None`: it is), without training anything: a missing checkpoint, other settings (scene,
+/// objects, trainer), an unfinished training, or a dataset of other inputs.
+pub fn stale_field(
+    scene: &Scene,
+    objects: &[Object],
+    reach: &dyn Reachability,
+    data_cfg: &DatasetConfig,
+    train_cfg: &TrainConfig,
+    dir: &Path,
+) -> Option<String> {
+    let Some(state) = field_state(scene, objects, reach, data_cfg, train_cfg, dir) else {
+        let meta = dir.join(checkpoint::META_FILE);
+        return Some(format!("{}: no checkpoint (missing or unreadable)", meta.display()));
+    };
+    let mut why = Vec::new();
+    if !state.same_settings {
+        why.push("trained on another scene, other objects or other trainer settings");
+    }
+    if !state.finished {
+        why.push("its training is unfinished");
+    }
+    if !state.same_data {
+        why.push("its dataset (data.safetensors) is missing or of other inputs");
+    }
+    (!why.is_empty()).then(|| format!("{}: {}", dir.display(), why.join("; ")))
+}
+
+/// What [`trained_field`] compares of a checkpoint folder with its inputs.
+struct FieldState {
+    /// The scene, the objects and the trainer's settings are the same.
+    same_settings: bool,
+    /// The training reached its steps or its time budget.
+    finished: bool,
+    /// The cached dataset was made from the same inputs.
+    same_data: bool,
+}
+
+impl FieldState {
+    fn reusable(&self) -> bool {
+        self.same_settings && self.finished && self.same_data
+    }
+}
+
+/// The state of the checkpoint in `dir` (`None`: there is none).
+fn field_state(
+    scene: &Scene,
+    objects: &[Object],
+    reach: &dyn Reachability,
+    data_cfg: &DatasetConfig,
+    train_cfg: &TrainConfig,
+    dir: &Path,
+) -> Option<FieldState> {
+    let meta = checkpoint::read_meta(dir).ok()?;
+    let names: Vec<&str> = objects.iter().map(|o| o.name.as_str()).collect();
+    Some(FieldState {
+        same_settings: meta.scene_digest == scene.digest()
+            && meta.objects.iter().map(String::as_str).eq(names.iter().copied())
+            && meta.train == *train_cfg,
+        finished: meta.step >= train_cfg.steps || meta.train_seconds >= train_cfg.max_seconds,
+        same_data: dataset_for_matches(
+            scene,
+            objects,
+            reach,
+            data_cfg,
+            &dir.join("data.safetensors"),
+        ),
+    })
 }
 
 /// Whether the dataset at `path` was made from these inputs (its header only).

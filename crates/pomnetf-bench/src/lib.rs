@@ -11,6 +11,9 @@
 //!   fields, every method on the same cases and the same validator) to one JSON record, which
 //!   the `pomnetf-bench` program writes and `cargo xtask reproduce-table1` renders
 //!   (SPEC.md §8).
+//! - [`replay::replay`]: one case of a run planned again exactly as the table planned it (the
+//!   table and the replay share the per-case setup of [`replay`]), beside the run's record and
+//!   plan of it.
 //! - [`check_plans::check_dir`]: a run's stored plans through the independent oracle
 //!   (`pomnetf_oracle`), with our Panda and the real one's meshes.
 //! - [`hotpaths::measure`]: the hot paths timed as ratios to a calibration loop in the same
@@ -25,4 +28,5 @@ pub mod check_plans;
 pub mod fixture;
 pub mod hotpaths;
 pub mod profile;
+pub mod replay;
 pub mod reproduce;

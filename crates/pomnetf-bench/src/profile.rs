@@ -8,8 +8,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use pomnetf_field::train::{TrainConfig, Variant};
+use pomnetf_geometry::dataset::DatasetConfig;
 use pomnetf_geometry::math::Real;
 use pomnetf_geometry::object::builtin_object_names;
+use pomnetf_geometry::sample::PairSamplerConfig;
 use pomnetf_geometry::{CollisionModel, Object, Split};
 use serde::{Deserialize, Serialize};
 
@@ -219,6 +221,15 @@ impl Profile {
     /// The trainer of `variant`'s fields.
     pub fn train_config(&self, variant: Variant) -> TrainConfig {
         TrainConfig { variant, ..self.train.clone() }
+    }
+
+    /// The dataset of every field (the default pair sampler).
+    pub fn data_config(&self) -> DatasetConfig {
+        DatasetConfig {
+            tuples_per_object: self.data.tuples_per_object,
+            seed: self.data.seed,
+            sampler: PairSamplerConfig::default(),
+        }
     }
 }
 

@@ -21,18 +21,14 @@ use std::time::Instant;
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use pomnetf_field::checkpoint;
-use pomnetf_field::eval::FieldEvaluator;
-use pomnetf_geometry::dataset::{self, DatasetConfig};
+use pomnetf_geometry::dataset;
 use pomnetf_geometry::math::Real;
 use pomnetf_geometry::placement::{RestConfig, Rests};
-use pomnetf_geometry::sample::PairSamplerConfig;
 use pomnetf_geometry::{Object, Pose, Reachability, Scene};
 use pomnetf_kinematics::Robot;
-use pomnetf_kinematics::grasp::{Grasp, GraspConfig, Gripper, cache_key, cached_grasps};
-use pomnetf_kinematics::reach::{ReachConfig, ReachMap};
-use pomnetf_plan::{
-    FieldPlanner, FieldPlannerConfig, HoldConfig, Limits, PlanOutcome, Planner, Problem, hold_at,
-};
+use pomnetf_kinematics::grasp::Grasp;
+use pomnetf_kinematics::reach::ReachMap;
+use pomnetf_plan::{HoldConfig, PlanOutcome, Planner, hold_at};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -40,7 +36,11 @@ use serde::{Deserialize, Serialize};
 use crate::cases::{CrossingConfig, Query, crossing_queries, random_queries_where};
 use crate::check_plans::{PlanCheck, check_dir};
 use crate::fixture::trained_field;
-use crate::profile::{CaseEnds, Method, Profile, resolve_objects};
+use crate::profile::{CaseEnds, CaseSettings, Method, Profile, resolve_objects};
+use crate::replay::{
+    CaseSetup, case_problem, grasp_key, method_field, method_planner, object_rests, table_grasps,
+    table_reach,
+};
 
 /// The `schema` of [`Results`] this build writes.
 pub const RESULTS_SCHEMA: u32 = 1;
@@ -241,7 +241,7 @@ pub struct CaseObject {
 
 /// The key of a stored method result: it is reused only when all of this is unchanged.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-struct ResultKey {
+pub(crate) struct ResultKey {
     cases: CaseFile,
     method: Method,
     /// The field's checkpoint (step and training seconds), for field methods.
@@ -250,10 +250,11 @@ struct ResultKey {
     generator: String,
 }
 
+/// `results/<scene>-<method>.json`: a method's records on a scene's cases, with their key.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct StoredResult {
-    key: ResultKey,
-    records: Vec<CaseRecord>,
+pub(crate) struct StoredResult {
+    pub(crate) key: ResultKey,
+    pub(crate) records: Vec<CaseRecord>,
 }
 
 /// The environment variable naming the source revision of the planners, which
@@ -276,17 +277,9 @@ pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
     let seen = resolve_objects(&profile.seen_objects, opts.objects_dir.as_deref())?;
     let unseen = resolve_objects(&profile.unseen_objects, opts.objects_dir.as_deref())?;
     let robot = Robot::panda();
-    let cache = opts.out_dir.join("cache");
-    let gripper = Gripper::panda();
     let objects: Vec<&Object> = seen.iter().chain(&unseen).collect();
-    let grasps: Vec<Vec<Grasp>> = objects
-        .iter()
-        .map(|o| {
-            cached_grasps(&cache.join("grasps"), o, &gripper, &GraspConfig::default(), 0)
-                .map(|c| c.grasps)
-                .with_context(|| format!("grasps of `{}`", o.name))
-        })
-        .collect::<anyhow::Result<_>>()?;
+    let grasps: Vec<Vec<Grasp>> =
+        objects.iter().map(|o| table_grasps(&opts.out_dir, o)).collect::<anyhow::Result<_>>()?;
     // The real Panda's meshes for the oracle, when `../shared` is there.
     let real = if opts.check_plans { pomnetf_oracle::panda::real() } else { None };
     let mut failed_checks: Vec<String> = Vec::new();
@@ -300,13 +293,7 @@ pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
     for scene_name in &scenes {
         let scene = Scene::resolve(scene_name).with_context(|| format!("scene `{scene_name}`"))?;
         stage(opts, &format!("{}: reachability map", scene.name));
-        let (reach, _) = ReachMap::load_or_build(
-            &robot,
-            &scene,
-            &ReachConfig::default(),
-            &cache.join("reach"),
-            opts.progress,
-        )?;
+        let reach = table_reach(&robot, &scene, &opts.out_dir, opts.progress)?;
         let cases = case_file(opts, &scene, &robot, &seen, &unseen, &grasps, &reach)?;
         let mut scene_res = SceneResults {
             scene: scene.name.clone(),
@@ -332,11 +319,7 @@ pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
                 })
                 .count(),
         };
-        let data_cfg = DatasetConfig {
-            tuples_per_object: profile.data.tuples_per_object,
-            seed: profile.data.seed,
-            sampler: PairSamplerConfig::default(),
-        };
+        let data_cfg = profile.data_config();
         for &method in &methods {
             let Some(variant) = method.variant() else { continue };
             stage(opts, &format!("{}: training the {} field", scene.name, method.name()));
@@ -413,7 +396,8 @@ fn stage(opts: &RunOptions, what: &str) {
     }
 }
 
-fn field_dir(out: &Path, scene: &Scene, method: Method) -> PathBuf {
+/// The checkpoint folder of a field method's field on a scene.
+pub fn field_dir(out: &Path, scene: &Scene, method: Method) -> PathBuf {
     out.join("fields").join(format!("{}-{}", scene.name, method.name()))
 }
 
@@ -436,50 +420,8 @@ fn case_file(
 ) -> anyhow::Result<CaseFile> {
     let settings = opts.profile.cases.clone();
     let hold = HoldConfig::default();
-    let held_ends = if settings.held_ends {
-        // The grasps as `run` makes them (the cache's key names their inputs).
-        let keys: Vec<String> = seen
-            .iter()
-            .chain(unseen)
-            .map(|o| cache_key(o, &Gripper::panda(), &GraspConfig::default(), 0))
-            .collect();
-        format!(
-            "hold robot={} {} grasps={} ik={:?} collision={:?}",
-            robot.name(),
-            robot.digest(),
-            keys.join(","),
-            hold.ik,
-            hold.collision
-        )
-    } else {
-        "not checked".to_string()
-    };
-    let objects: Vec<CaseObject> = seen
-        .iter()
-        .map(|o| (o, true))
-        .chain(unseen.iter().map(|o| (o, false)))
-        .map(|(o, seen)| CaseObject { name: o.name.clone(), digest: o.digest(), seen })
-        .collect();
-    let want = |queries| CaseFile {
-        scene: scene.name.clone(),
-        scene_digest: scene.digest(),
-        reachability: reach.identity(),
-        held_ends: held_ends.clone(),
-        rests: format!("{:?}", RestConfig::default()),
-        ends: if crossings(scene, &settings) {
-            format!(
-                "crossings {:?} of regions {:?}, lift {}",
-                scene.crossings,
-                scene.regions,
-                CrossingConfig::default().lift
-            )
-        } else {
-            "anywhere".to_string()
-        },
-        objects: objects.clone(),
-        settings: settings.clone(),
-        queries,
-    };
+    let header = case_header(&settings, scene, robot, seen, unseen, reach);
+    let want = |queries| CaseFile { queries, ..header.clone() };
     let path = opts.out_dir.join("cases").join(format!("{}.json", scene.name));
     if let Some(stored) = std::fs::read(&path)
         .ok()
@@ -521,6 +463,59 @@ fn case_file(
         .with_context(|| format!("{}", path.display()))?;
     dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
     Ok(cases)
+}
+
+/// The cases file `case_file` stores for these inputs, without its queries: what a stored one
+/// must match to be reused (or replayed).
+pub(crate) fn case_header(
+    settings: &CaseSettings,
+    scene: &Scene,
+    robot: &Robot,
+    seen: &[Object],
+    unseen: &[Object],
+    reach: &dyn Reachability,
+) -> CaseFile {
+    let hold = HoldConfig::default();
+    let held_ends = if settings.held_ends {
+        // The grasps as `run` makes them (the cache's key names their inputs).
+        let keys: Vec<String> = seen.iter().chain(unseen).map(grasp_key).collect();
+        format!(
+            "hold robot={} {} grasps={} ik={:?} collision={:?}",
+            robot.name(),
+            robot.digest(),
+            keys.join(","),
+            hold.ik,
+            hold.collision
+        )
+    } else {
+        "not checked".to_string()
+    };
+    let objects: Vec<CaseObject> = seen
+        .iter()
+        .map(|o| (o, true))
+        .chain(unseen.iter().map(|o| (o, false)))
+        .map(|(o, seen)| CaseObject { name: o.name.clone(), digest: o.digest(), seen })
+        .collect();
+    CaseFile {
+        scene: scene.name.clone(),
+        scene_digest: scene.digest(),
+        reachability: reach.identity(),
+        held_ends,
+        rests: format!("{:?}", RestConfig::default()),
+        ends: if crossings(scene, settings) {
+            format!(
+                "crossings {:?} of regions {:?}, lift {}",
+                scene.crossings,
+                scene.regions,
+                CrossingConfig::default().lift
+            )
+        } else {
+            "anywhere".to_string()
+        },
+        objects,
+        settings: settings.clone(),
+        queries: Vec::new(),
+    }
 }
 
 /// Whether a scene's cases are drawn across its crossings.
@@ -587,18 +582,8 @@ fn run_method(
     cases: &CaseFile,
     method: Method,
 ) -> anyhow::Result<MethodResults> {
-    let time_limit_s = opts.profile.planning.time_limit_s;
-    let dir = field_dir(&opts.out_dir, scene, method);
-    let field = match method.variant() {
-        Some(_) => {
-            let meta = checkpoint::read_meta(&dir)?;
-            Some((meta.step, meta.train_seconds))
-        }
-        None => None,
-    };
-    let key =
-        ResultKey { cases: cases.clone(), method, field, time_limit_s, generator: generator() };
-    let path = opts.out_dir.join("results").join(format!("{}-{}.json", scene.name, method.name()));
+    let key = result_key(&opts.profile, &opts.out_dir, scene, cases, method)?;
+    let path = results_path(&opts.out_dir, scene, method);
     if let Some(stored) = std::fs::read(&path)
         .ok()
         .and_then(|bytes| serde_json::from_slice::<StoredResult>(&bytes).ok())
@@ -613,27 +598,14 @@ fn run_method(
             plan_check: None,
         });
     }
-    let evaluator = match method.variant() {
-        Some(_) => Some(FieldEvaluator::load(&dir)?),
-        None => None,
-    };
+    let evaluator = method_field(&opts.out_dir, scene, method)?;
     let fields = match &evaluator {
         Some(e) => objects.iter().map(|o| e.bind(o.cloud())).collect::<Result<Vec<_>, _>>()?,
         None => Vec::new(),
     };
-    let planners: Vec<Box<dyn Planner + '_>> = match method.variant() {
-        Some(_) => fields
-            .iter()
-            .map(|f| {
-                let p = FieldPlanner::new(method.name(), f, FieldPlannerConfig::default())?;
-                Ok(Box::new(p) as Box<dyn Planner>)
-            })
-            .collect::<anyhow::Result<_>>()?,
-        None => objects
-            .iter()
-            .map(|_| crate::baselines::planner(method, opts.profile.cases.seed))
-            .collect::<anyhow::Result<_>>()?,
-    };
+    let planners: Vec<Box<dyn Planner + '_>> = (0..objects.len())
+        .map(|k| method_planner(method, fields.get(k), &opts.profile))
+        .collect::<anyhow::Result<_>>()?;
     let bar = if opts.progress {
         ProgressBar::new(cases.queries.len() as u64)
     } else {
@@ -644,8 +616,9 @@ fn run_method(
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     bar.set_message(format!("{} {}", scene.name, method.name()));
-    let rests: Vec<Option<Rests>> =
-        objects.iter().map(|o| Rests::new(o, &RestConfig::default()).ok()).collect();
+    let rests = object_rests(objects);
+    let setup =
+        CaseSetup { scene, robot, reach, objects, grasps, rests: &rests, profile: &opts.profile };
     // Every solved case's plan, as `plans/<scene>-<method>/<case>.json` (a fresh folder).
     let plans_dir = plans_dir(&opts.out_dir, scene, method);
     if plans_dir.exists() {
@@ -656,20 +629,15 @@ fn run_method(
     for (i, q) in cases.queries.iter().enumerate() {
         let object = objects[q.object];
         let planner = &planners[q.object];
-        let mut problem = Problem::new(scene, object, robot, &grasps[q.object], q.start, q.goal)?
-            .with_reachability(reach)
-            .with_limits(Limits { time_s: time_limit_s })?;
-        if let Some(r) = &rests[q.object] {
-            problem = problem.with_rests(r);
-        }
+        let problem = case_problem(&setup, q)?;
         let outcome = planner.plan(&problem)?;
         if let Some(plan) = outcome.plan() {
-            let file = plans_dir.join(format!("{i}.json"));
+            let file = plan_path(&opts.out_dir, scene, method, i);
             let text = serde_json::to_string(plan).expect("plans serialize");
             dataset::write_atomic(&file, text.as_bytes())
                 .with_context(|| format!("{}", file.display()))?;
         }
-        records.push(record(i, object, cases.objects[q.object].seen, outcome));
+        records.push(record(i, object, cases.objects[q.object].seen, &outcome));
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -682,17 +650,54 @@ fn run_method(
     Ok(MethodResults { method, reused: false, summary, records: stored.records, plan_check: None })
 }
 
+/// The key of `method`'s stored result on a scene's `cases` (for a field method, the step and
+/// the training seconds of its checkpoint in `out_dir`).
+pub(crate) fn result_key(
+    profile: &Profile,
+    out_dir: &Path,
+    scene: &Scene,
+    cases: &CaseFile,
+    method: Method,
+) -> anyhow::Result<ResultKey> {
+    let time_limit_s = profile.planning.time_limit_s;
+    let dir = field_dir(out_dir, scene, method);
+    let field = match method.variant() {
+        Some(_) => {
+            let meta = checkpoint::read_meta(&dir)?;
+            Some((meta.step, meta.train_seconds))
+        }
+        None => None,
+    };
+    Ok(ResultKey { cases: cases.clone(), method, field, time_limit_s, generator: generator() })
+}
+
+/// The file of a method's records on a scene's cases.
+pub fn results_path(out_dir: &Path, scene: &Scene, method: Method) -> PathBuf {
+    out_dir.join("results").join(format!("{}-{}.json", scene.name, method.name()))
+}
+
 /// The folder of a method's stored plans on a scene's cases.
 pub fn plans_dir(out_dir: &Path, scene: &Scene, method: Method) -> PathBuf {
     out_dir.join("plans").join(format!("{}-{}", scene.name, method.name()))
 }
 
-fn record(case: usize, object: &Object, seen: bool, outcome: PlanOutcome) -> CaseRecord {
+/// The stored plan of a method on case `case` of a scene (when it solved it).
+pub fn plan_path(out_dir: &Path, scene: &Scene, method: Method, case: usize) -> PathBuf {
+    plans_dir(out_dir, scene, method).join(format!("{case}.json"))
+}
+
+/// The record of one case's outcome.
+pub(crate) fn record(
+    case: usize,
+    object: &Object,
+    seen: bool,
+    outcome: &PlanOutcome,
+) -> CaseRecord {
     let stats = outcome.stats();
     let t = stats.timings;
     let time_s = (t.total_s - t.validation_s).max(0.0);
     let (mut rotation_rad, mut se3_length_m) = (0.0, 0.0);
-    let (solved, length_m, regrasps, failure) = match &outcome {
+    let (solved, length_m, regrasps, failure) = match outcome {
         PlanOutcome::Solved(plan) => {
             rotation_rad = plan.stats.object_rotation;
             se3_length_m = plan

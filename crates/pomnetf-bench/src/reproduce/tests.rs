@@ -1,3 +1,5 @@
+use pomnetf_kinematics::grasp::{GraspConfig, Gripper};
+
 use super::*;
 
 fn rec(case: usize, seen: bool, solved: bool, time_s: Real, length_m: Real) -> CaseRecord {
