@@ -120,6 +120,29 @@ fn turn_share_default() -> Real {
     0.5
 }
 
+/// Per-method step counts of a profile (`[train_steps]`); unset ones train `train.steps`.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct TrainSteps {
+    /// POM-NeTF's steps.
+    pub pom_netf: Option<usize>,
+    /// P-NTFields' steps.
+    pub p_ntfields: Option<usize>,
+    /// NTFields' steps.
+    pub ntfields: Option<usize>,
+}
+
+impl TrainSteps {
+    /// The steps of `variant`, if set.
+    pub fn of(&self, variant: Variant) -> Option<usize> {
+        match variant {
+            Variant::PomNetf => self.pom_netf,
+            Variant::PNtfields => self.p_ntfields,
+            Variant::Ntfields => self.ntfields,
+        }
+    }
+}
+
 /// The planners' settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -149,6 +172,11 @@ pub struct Profile {
     /// method's).
     #[serde(default)]
     pub train: TrainConfig,
+    /// Per field method, a step count other than `train.steps` (`[train_steps]`, keys
+    /// `pom-netf`, `p-ntfields`, `ntfields`): a method whose steps cost more may train fewer
+    /// (Table II then derives its hours at the common count). Default: none.
+    #[serde(default)]
+    pub train_steps: TrainSteps,
     /// The test cases.
     pub cases: CaseSettings,
     /// The planners.
@@ -215,12 +243,22 @@ impl Profile {
         {
             bail!("train: steps and max_seconds must be positive");
         }
+        for (what, steps) in [
+            ("pom-netf", self.train_steps.pom_netf),
+            ("p-ntfields", self.train_steps.p_ntfields),
+            ("ntfields", self.train_steps.ntfields),
+        ] {
+            if steps == Some(0) {
+                bail!("train_steps.{what}: at least 1");
+            }
+        }
         Ok(())
     }
 
     /// The trainer of `variant`'s fields.
     pub fn train_config(&self, variant: Variant) -> TrainConfig {
-        TrainConfig { variant, ..self.train.clone() }
+        let steps = self.train_steps.of(variant).unwrap_or(self.train.steps);
+        TrainConfig { variant, steps, ..self.train.clone() }
     }
 
     /// The dataset of every field (the default pair sampler).

@@ -13,9 +13,14 @@
 //! Metrics as the paper (SPEC.md §8): Time is the wall time of a planner call to a feasible
 //! plan (object path, OManip, smoothing; our independent validation is timed apart), Length the
 //! object's total translation along the plan, SR the share of cases whose plan passed the
-//! shared validator. Times are measured one query at a time on one thread.
+//! shared validator. Success is decided by the planners' work budgets (the time limit is a
+//! safety net), so the cases of a method are planned [`planning_threads`] at a time, each call
+//! on one thread: the outcomes are those of a sequential run, and each call's time is its own
+//! thread's wall time (beside the other cases being planned on the other cores).
 
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::Context;
@@ -603,9 +608,12 @@ fn run_method(
         Some(e) => objects.iter().map(|o| e.bind(o.cloud())).collect::<Result<Vec<_>, _>>()?,
         None => Vec::new(),
     };
-    let planners: Vec<Box<dyn Planner + '_>> = (0..objects.len())
-        .map(|k| method_planner(method, fields.get(k), &opts.profile))
-        .collect::<anyhow::Result<_>>()?;
+    // The planners are built per worker thread (a planner need not be shared); each case is
+    // one call with its own seeded state and work budgets, so which thread plans it, and in
+    // which order, changes nothing but the clock.
+    let planners_of = || -> anyhow::Result<Vec<Box<dyn Planner + '_>>> {
+        (0..objects.len()).map(|k| method_planner(method, fields.get(k), &opts.profile)).collect()
+    };
     let bar = if opts.progress {
         ProgressBar::new(cases.queries.len() as u64)
     } else {
@@ -625,21 +633,48 @@ fn run_method(
         std::fs::remove_dir_all(&plans_dir).with_context(|| format!("{}", plans_dir.display()))?;
     }
     std::fs::create_dir_all(&plans_dir).with_context(|| format!("{}", plans_dir.display()))?;
-    let mut records = Vec::with_capacity(cases.queries.len());
-    for (i, q) in cases.queries.iter().enumerate() {
+    let n = cases.queries.len();
+    let next = AtomicUsize::new(0);
+    let slots: Mutex<Vec<Option<CaseRecord>>> = Mutex::new(vec![None; n]);
+    let plan_one = |planners: &[Box<dyn Planner + '_>], i: usize| -> anyhow::Result<CaseRecord> {
+        let q = &cases.queries[i];
         let object = objects[q.object];
-        let planner = &planners[q.object];
         let problem = case_problem(&setup, q)?;
-        let outcome = planner.plan(&problem)?;
+        let outcome = planners[q.object].plan(&problem)?;
         if let Some(plan) = outcome.plan() {
             let file = plan_path(&opts.out_dir, scene, method, i);
             let text = serde_json::to_string(plan).expect("plans serialize");
             dataset::write_atomic(&file, text.as_bytes())
                 .with_context(|| format!("{}", file.display()))?;
         }
-        records.push(record(i, object, cases.objects[q.object].seen, &outcome));
-        bar.inc(1);
-    }
+        Ok(record(i, object, cases.objects[q.object].seen, &outcome))
+    };
+    let worker = || -> anyhow::Result<()> {
+        let planners = planners_of()?;
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            if i >= n {
+                return Ok(());
+            }
+            let rec = plan_one(&planners, i).with_context(|| format!("case {i}"))?;
+            slots.lock().expect("no worker panicked holding the lock")[i] = Some(rec);
+            bar.inc(1);
+        }
+    };
+    let threads = planning_threads().min(n.max(1));
+    std::thread::scope(|scope| -> anyhow::Result<()> {
+        let handles: Vec<_> = (0..threads).map(|_| scope.spawn(worker)).collect();
+        for h in handles {
+            h.join().map_err(|_| anyhow::anyhow!("a planning thread panicked"))??;
+        }
+        Ok(())
+    })?;
+    let records: Vec<CaseRecord> = slots
+        .into_inner()
+        .expect("the workers are done")
+        .into_iter()
+        .map(|r| r.expect("every case planned"))
+        .collect();
     bar.finish_and_clear();
     let stored = StoredResult { key, records };
     std::fs::create_dir_all(path.parent().expect("a folder"))
@@ -648,6 +683,17 @@ fn run_method(
     dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
     let summary = summarize(&stored.records);
     Ok(MethodResults { method, reused: false, summary, records: stored.records, plan_check: None })
+}
+
+/// Cases planned at once: one per core (`std::thread::available_parallelism`), or
+/// `POMNETF_PLANNING_THREADS`. Outcomes do not depend on it (every call is seeded and stops on
+/// work budgets); the measured times do a little (cores share caches and memory bandwidth).
+pub fn planning_threads() -> usize {
+    std::env::var("POMNETF_PLANNING_THREADS")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+        .filter(|&t| t > 0)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
 }
 
 /// The key of `method`'s stored result on a scene's `cases` (for a field method, the step and

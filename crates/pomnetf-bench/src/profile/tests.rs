@@ -10,9 +10,17 @@ fn the_shipped_profiles_load_and_name_their_file() {
         resolve_objects(&p.seen_objects, None).unwrap();
         resolve_objects(&p.unseen_objects, None).unwrap();
     }
+    // Step budgets, never a time cap: the same fields on every machine.
+    for name in ["quick", "smoke", "paper", "quick-250"] {
+        let p = Profile::resolve(name).unwrap();
+        assert!(p.train.max_seconds.is_infinite(), "{name} trains to a step budget");
+    }
     let quick = Profile::resolve("quick").unwrap();
-    assert!(quick.train.max_seconds <= 300.0, "quick trains each field at most 5 minutes");
+    let steps = |p: &Profile, v| p.train_config(v).steps;
+    assert_eq!(steps(&quick, Variant::PomNetf), steps(&quick, Variant::Ntfields));
+    assert!(steps(&quick, Variant::PNtfields) < steps(&quick, Variant::PomNetf));
     let paper = Profile::resolve("paper").unwrap();
+    assert_eq!(paper.train_steps, TrainSteps::default(), "paper: every variant the same steps");
     assert_eq!(resolve_objects(&paper.seen_objects, None).unwrap().len(), 45);
     assert_eq!(resolve_objects(&paper.unseen_objects, None).unwrap().len(), 5);
 }
@@ -23,11 +31,13 @@ fn bad_profiles_are_refused_naming_the_file_and_field() {
     std::fs::create_dir_all(&dir).unwrap();
     let text = std::fs::read_to_string(profiles_dir().join("smoke.toml")).unwrap();
     for (from, to, expect) in [
-        ("time_limit_s = 2.0", "time_limit_s = 0.0", "planning.time_limit_s"),
+        ("time_limit_s = 20.0", "time_limit_s = 0.0", "planning.time_limit_s"),
         ("unseen_share = 0.25", "unseen_share = 1.5", "cases.unseen_share"),
         ("per_scene = 4", "per_scene = 0", "cases.per_scene"),
         ("\"jist\"]", "\"jist\", \"prm\"]", "methods"),
         ("tuples_per_object = 500", "tuples_per_object = \"many\"", "tuples_per_object"),
+        ("[cases]", "[train_steps]\np-ntfields = 0\n\n[cases]", "train_steps.p-ntfields"),
+        ("[cases]", "[train_steps]\nprm = 3\n\n[cases]", "prm"),
     ] {
         assert!(text.contains(from), "{from}");
         let path = dir.join("bad.toml");
