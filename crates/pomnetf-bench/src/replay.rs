@@ -18,7 +18,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, bail};
+use anyhow::{Context, anyhow, bail};
 use pomnetf_field::eval::{FieldEvaluator, ObjectField};
 use pomnetf_geometry::math::Real;
 use pomnetf_geometry::placement::{RestConfig, Rests};
@@ -183,7 +183,8 @@ pub fn replay(opts: &ReplayOptions) -> anyhow::Result<Replay> {
         )
     };
     check_header(&AlwaysReachable, false)?;
-    let reach = stored_reach(&robot, &scene, &opts.run_dir).with_context(|| hint.clone())?;
+    let reach =
+        stored_reach(&robot, &scene, &opts.run_dir).map_err(|e| anyhow!("{e:#}; {hint}"))?;
     check_header(&reach, true)?;
     let n_cases = cases.queries.len();
     let Some(query) = cases.queries.get(opts.case).copied() else {
@@ -194,7 +195,7 @@ pub fn replay(opts: &ReplayOptions) -> anyhow::Result<Replay> {
         .iter()
         .map(|o| stored_grasps(&opts.run_dir, o))
         .collect::<anyhow::Result<Vec<_>>>()
-        .with_context(|| hint.clone())?;
+        .map_err(|e| anyhow!("{e:#}; {hint}"))?;
     let rests = object_rests(&objects);
     let setup = CaseSetup {
         scene: &scene,
@@ -344,9 +345,9 @@ pub fn table_reach(
 /// The run's reachability map of `scene` from its cache, never built: an error naming the
 /// file when it is missing or stale.
 pub fn stored_reach(robot: &Robot, scene: &Scene, run_dir: &Path) -> anyhow::Result<ReachMap> {
-    let map = ReachMap::load_cached(robot, scene, &ReachConfig::default(), &reach_dir(run_dir))
-        .with_context(|| format!("the reachability map of {}", scene.name))?;
-    Ok(map)
+    // The error's message holds its source (the file and why), so it is not chained again.
+    ReachMap::load_cached(robot, scene, &ReachConfig::default(), &reach_dir(run_dir))
+        .map_err(|e| anyhow!("the reachability map of {}: {e}", scene.name))
 }
 
 /// The seed of the table's grasp sampler (the Panda's hand, the default sampler settings).
@@ -372,7 +373,7 @@ pub fn stored_grasps(run_dir: &Path, object: &Object) -> anyhow::Result<Vec<Gras
     let cfg = GraspConfig::default();
     let dir = grasps_dir(run_dir);
     let stored = grasp::stored_grasps(&dir, object, &Gripper::panda(), &cfg, GRASP_SEED)
-        .with_context(|| format!("grasps of `{}`", object.name))?;
+        .map_err(|e| anyhow!("grasps of `{}`: {e}", object.name))?;
     Ok(stored.grasps)
 }
 

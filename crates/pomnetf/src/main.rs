@@ -29,6 +29,7 @@ mod plan_cmd;
 mod plan_render;
 mod plots;
 mod render;
+mod replay_cmd;
 mod report;
 mod rest_cmd;
 
@@ -142,7 +143,8 @@ enum Command {
     /// Scored antipodal grasps of the Panda hand on an object (tcp poses in the object frame).
     Grasps(grasp_cmd::GraspsArgs),
     /// Plans one query with a trained field: object path (Eq. 13), OManip with regrasps (Alg. 1),
-    /// RMP smoothing and validation; the plan JSON to --out, a summary on stdout.
+    /// RMP smoothing and validation; the plan JSON to --out, a summary on stdout. With --case,
+    /// replays a case of a reproduce run as the table planned it, beside the run's record.
     Plan(plan_cmd::PlanArgs),
     /// Seeded stable rests of an object on the scene's supports: poses, supports, faces.
     Placements(rest_cmd::PlacementsArgs),

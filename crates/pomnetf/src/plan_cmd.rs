@@ -1,7 +1,7 @@
 //! `pomnetf plan`: one planning query with a trained field (the flow of Eq. 13, then OManip,
 //! RMP smoothing and the shared validation of `pomnetf_plan`) or with a baseline of
 //! `pomnetf_baselines` (RRT-Connect, JIST); the full plan JSON to `--out` and a summary on
-//! stdout.
+//! stdout. With `--case`, a case of a reproduce run instead (`replay_cmd`).
 
 use std::path::{Path, PathBuf};
 
@@ -16,50 +16,56 @@ use pomnetf_plan::{FieldPlanner, FieldPlannerConfig, Limits, PlanOutcome, Planne
 use serde::de::DeserializeOwned;
 use serde_json::{Value, json};
 
-use crate::{Collision, load_object, load_scene, parse_pose};
+use crate::{Collision, load_object, load_scene, parse_pose, replay_cmd};
 
 /// `pomnetf plan`.
 #[derive(Debug, Args)]
 pub(crate) struct PlanArgs {
+    #[command(flatten)]
+    replay: replay_cmd::CaseArgs,
     /// A built-in scene (tabletop, u_tunnel, cabinet) or a scene TOML file; it must be the
     /// scene the checkpoint was trained on.
-    #[arg(long)]
-    scene: String,
+    #[arg(long, required_unless_present = "case", conflicts_with = "case")]
+    scene: Option<String>,
     /// A built-in object name or an .obj/.stl mesh file.
-    #[arg(long)]
-    object: String,
+    #[arg(long, required_unless_present = "case", conflicts_with = "case")]
+    object: Option<String>,
     /// The start object pose `x,y,z,roll,pitch,yaw` (meters, radians).
-    #[arg(long, allow_hyphen_values = true)]
-    start: String,
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "case")]
+    #[arg(conflicts_with = "case")]
+    start: Option<String>,
     /// The goal object pose `x,y,z,roll,pitch,yaw`.
-    #[arg(long, allow_hyphen_values = true)]
-    goal: String,
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "case")]
+    #[arg(conflicts_with = "case")]
+    goal: Option<String>,
     /// A checkpoint folder written by `pomnetf train` (the field planners need one).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "case")]
     checkpoint: Option<PathBuf>,
     /// The planner; a field planner's name must match the checkpoint's variant.
-    #[arg(long, value_enum, default_value_t = PlannerArg::PomNetf)]
+    #[arg(long, value_enum, default_value_t = PlannerArg::PomNetf, conflicts_with = "case")]
     planner: PlannerArg,
     /// A TOML file of planner settings: for the field planners `[flow]`, `[omanip]`,
     /// `[validation]`, `smoothing`, `[rmp]` (see docs/formats.md); for the baselines the fields
     /// of `RrtConnectConfig`, `JistConfig` or `JistArmConfig` (pomnetf-baselines).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "case")]
     config: Option<PathBuf>,
     /// Seed of the grasp sampler.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, conflicts_with = "case")]
     grasp_seed: u64,
     /// Seed of a baseline's sampling (RRT-Connect, JIST); it overrides the config's `seed`.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "case")]
     seed: Option<u64>,
     /// Wall-clock budget of the planner, seconds (positive).
     #[arg(long, allow_hyphen_values = true, default_value_t = Limits::default().time_s)]
+    #[arg(conflicts_with = "case")]
     time_limit: f64,
     /// Collision geometry of mesh objects.
-    #[arg(long, value_enum, default_value_t = Collision::Hull)]
+    #[arg(long, value_enum, default_value_t = Collision::Hull, conflicts_with = "case")]
     collision: Collision,
-    /// Where the plan JSON goes (written only when a plan is found).
-    #[arg(long)]
-    out: PathBuf,
+    /// Where the plan JSON goes (written only when a plan is found; with --case, default
+    /// plan.json).
+    #[arg(long, visible_alias = "output", required_unless_present = "case")]
+    out: Option<PathBuf>,
 }
 
 /// The planners of Table I.
@@ -105,6 +111,9 @@ impl PlannerArg {
 
 /// Runs `pomnetf plan`; the summary JSON.
 pub(crate) fn run_plan(args: &PlanArgs) -> anyhow::Result<Value> {
+    if args.replay.case.is_some() {
+        return replay_cmd::run_case(&args.replay, args.out.as_deref());
+    }
     let name = args.planner.name();
     if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
         bail!("--time-limit {}: must be a positive number of seconds", args.time_limit);
@@ -125,7 +134,7 @@ pub(crate) fn run_plan(args: &PlanArgs) -> anyhow::Result<Value> {
             variant_name(meta.variant)
         );
     }
-    let scene = load_scene(&args.scene)?;
+    let scene = load_scene(given(&args.scene, "--scene")?)?;
     if scene.digest() != meta.scene_digest {
         bail!(
             "{}: trained on scene `{}`, which differs from the scene given (`{}`)",
@@ -134,9 +143,9 @@ pub(crate) fn run_plan(args: &PlanArgs) -> anyhow::Result<Value> {
             scene.name
         );
     }
-    let object = load_object(&args.object, args.collision)?;
-    let start = parse_pose(&args.start).context("--start")?;
-    let goal = parse_pose(&args.goal).context("--goal")?;
+    let object = load_object(given(&args.object, "--object")?, args.collision)?;
+    let start = parse_pose(given(&args.start, "--start")?).context("--start")?;
+    let goal = parse_pose(given(&args.goal, "--goal")?).context("--goal")?;
     let cfg: FieldPlannerConfig = read_config(args.config.as_deref())?;
     let robot = Robot::panda();
     let grasps =
@@ -154,7 +163,8 @@ pub(crate) fn run_plan(args: &PlanArgs) -> anyhow::Result<Value> {
         "object": object.name,
         "object_seen_in_training": meta.objects.contains(&object.name),
     });
-    finish_summary(&mut summary, &problem, grasps.len(), &outcome, &args.out)?;
+    let out = args.out.as_deref().context("--out is required")?;
+    finish_summary(&mut summary, &problem, grasps.len(), &outcome, out)?;
     Ok(summary)
 }
 
@@ -164,10 +174,10 @@ fn run_baseline(args: &PlanArgs) -> anyhow::Result<Value> {
     if let Some(checkpoint) = &args.checkpoint {
         bail!("--planner {name} plans without a field; drop --checkpoint {}", checkpoint.display());
     }
-    let scene = load_scene(&args.scene)?;
-    let object = load_object(&args.object, args.collision)?;
-    let start = parse_pose(&args.start).context("--start")?;
-    let goal = parse_pose(&args.goal).context("--goal")?;
+    let scene = load_scene(given(&args.scene, "--scene")?)?;
+    let object = load_object(given(&args.object, "--object")?, args.collision)?;
+    let start = parse_pose(given(&args.start, "--start")?).context("--start")?;
+    let goal = parse_pose(given(&args.goal, "--goal")?).context("--goal")?;
     let planner: Box<dyn Planner> = match args.planner {
         PlannerArg::RrtConnect => {
             let mut cfg: RrtConnectConfig = read_config(args.config.as_deref())?;
@@ -192,7 +202,8 @@ fn run_baseline(args: &PlanArgs) -> anyhow::Result<Value> {
         .with_limits(Limits { time_s: args.time_limit })?;
     let outcome = planner.plan(&problem)?;
     let mut summary = json!({ "planner": name, "scene": scene.name, "object": object.name });
-    finish_summary(&mut summary, &problem, grasps.len(), &outcome, &args.out)?;
+    let out = args.out.as_deref().context("--out is required")?;
+    finish_summary(&mut summary, &problem, grasps.len(), &outcome, out)?;
     Ok(summary)
 }
 
@@ -226,6 +237,11 @@ fn finish_summary(
         }
     }
     Ok(())
+}
+
+/// The value of a flag that clap requires without `--case`.
+fn given<'a>(value: &'a Option<String>, flag: &str) -> anyhow::Result<&'a str> {
+    value.as_deref().with_context(|| format!("{flag} is required (or --case)"))
 }
 
 fn variant_name(variant: Variant) -> String {

@@ -4,7 +4,8 @@ use super::*;
 use crate::reproduce::{Results, RunOptions, run};
 
 /// The smoke profile's sizes on one scene, with one sampling method and one field method
-/// (a field of 5 steps: its cases fail, quickly or at the deadline).
+/// (a field of 5 steps: its cases fail), and a 5 s limit: the solved case takes a fraction of
+/// a second, a case cut at the limit is not replayed.
 fn tiny_profile() -> Profile {
     let mut profile = Profile::resolve("smoke").unwrap();
     profile.name = "replay-test".into();
@@ -14,6 +15,7 @@ fn tiny_profile() -> Profile {
     profile.cases.per_scene = 3;
     profile.data.tuples_per_object = 200;
     profile.train.steps = 5;
+    profile.planning.time_limit_s = 5.0;
     profile
 }
 

@@ -9,6 +9,7 @@ mod grasps;
 mod kinematics;
 mod placements;
 mod plan;
+mod plan_case;
 mod plan_render;
 
 /// Runs the program in a scratch folder, so that its default caches (`target/pomnetf/cache`,
