@@ -188,7 +188,10 @@ pub fn replay(opts: &ReplayOptions) -> anyhow::Result<Replay> {
     check_header(&reach, true)?;
     let n_cases = cases.queries.len();
     let Some(query) = cases.queries.get(opts.case).copied() else {
-        bail!("{cases_arg}: the file holds {n_cases} cases (indices 0 to {})", n_cases.max(1) - 1);
+        if n_cases == 0 {
+            bail!("{cases_arg}: the file holds no cases");
+        }
+        bail!("{cases_arg}: the file holds {n_cases} cases (indices 0 to {})", n_cases - 1);
     };
     let objects: Vec<&Object> = seen.iter().chain(&unseen).collect();
     let grasps = objects
