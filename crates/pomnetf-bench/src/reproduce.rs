@@ -633,48 +633,22 @@ fn run_method(
         std::fs::remove_dir_all(&plans_dir).with_context(|| format!("{}", plans_dir.display()))?;
     }
     std::fs::create_dir_all(&plans_dir).with_context(|| format!("{}", plans_dir.display()))?;
-    let n = cases.queries.len();
-    let next = AtomicUsize::new(0);
-    let slots: Mutex<Vec<Option<CaseRecord>>> = Mutex::new(vec![None; n]);
-    let plan_one = |planners: &[Box<dyn Planner + '_>], i: usize| -> anyhow::Result<CaseRecord> {
-        let q = &cases.queries[i];
-        let object = objects[q.object];
-        let problem = case_problem(&setup, q)?;
-        let outcome = planners[q.object].plan(&problem)?;
-        if let Some(plan) = outcome.plan() {
-            let file = plan_path(&opts.out_dir, scene, method, i);
-            let text = serde_json::to_string(plan).expect("plans serialize");
-            dataset::write_atomic(&file, text.as_bytes())
-                .with_context(|| format!("{}", file.display()))?;
-        }
-        Ok(record(i, object, cases.objects[q.object].seen, &outcome))
-    };
-    let worker = || -> anyhow::Result<()> {
-        let planners = planners_of()?;
-        loop {
-            let i = next.fetch_add(1, Ordering::Relaxed);
-            if i >= n {
-                return Ok(());
+    let plan_one =
+        |planners: &Vec<Box<dyn Planner + '_>>, i: usize| -> anyhow::Result<CaseRecord> {
+            let q = &cases.queries[i];
+            let object = objects[q.object];
+            let problem = case_problem(&setup, q)?;
+            let outcome = planners[q.object].plan(&problem)?;
+            if let Some(plan) = outcome.plan() {
+                let file = plan_path(&opts.out_dir, scene, method, i);
+                let text = serde_json::to_string(plan).expect("plans serialize");
+                dataset::write_atomic(&file, text.as_bytes())
+                    .with_context(|| format!("{}", file.display()))?;
             }
-            let rec = plan_one(&planners, i).with_context(|| format!("case {i}"))?;
-            slots.lock().expect("no worker panicked holding the lock")[i] = Some(rec);
             bar.inc(1);
-        }
-    };
-    let threads = planning_threads().min(n.max(1));
-    std::thread::scope(|scope| -> anyhow::Result<()> {
-        let handles: Vec<_> = (0..threads).map(|_| scope.spawn(worker)).collect();
-        for h in handles {
-            h.join().map_err(|_| anyhow::anyhow!("a planning thread panicked"))??;
-        }
-        Ok(())
-    })?;
-    let records: Vec<CaseRecord> = slots
-        .into_inner()
-        .expect("the workers are done")
-        .into_iter()
-        .map(|r| r.expect("every case planned"))
-        .collect();
+            Ok(record(i, object, cases.objects[q.object].seen, &outcome))
+        };
+    let records = in_parallel(cases.queries.len(), planning_threads(), planners_of, plan_one)?;
     bar.finish_and_clear();
     let stored = StoredResult { key, records };
     std::fs::create_dir_all(path.parent().expect("a folder"))
@@ -683,6 +657,54 @@ fn run_method(
     dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
     let summary = summarize(&stored.records);
     Ok(MethodResults { method, reused: false, summary, records: stored.records, plan_check: None })
+}
+
+/// `f(state, i)` for every `i` in `0..n` on `threads` scoped threads, each with its own
+/// `state` from `init` (built on that thread), the results in the order of `i`; the first
+/// error (naming its index) stops the workers.
+pub fn in_parallel<S, T: Send>(
+    n: usize,
+    threads: usize,
+    init: impl Fn() -> anyhow::Result<S> + Sync,
+    f: impl Fn(&S, usize) -> anyhow::Result<T> + Sync,
+) -> anyhow::Result<Vec<T>> {
+    let next = AtomicUsize::new(0);
+    let failed = std::sync::atomic::AtomicBool::new(false);
+    let slots: Mutex<Vec<Option<T>>> = Mutex::new((0..n).map(|_| None).collect());
+    let worker = || -> anyhow::Result<()> {
+        let state = init()?;
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            if i >= n || failed.load(Ordering::Relaxed) {
+                return Ok(());
+            }
+            match f(&state, i).with_context(|| format!("case {i}")) {
+                Ok(v) => slots.lock().expect("no worker panics holding the lock")[i] = Some(v),
+                Err(e) => {
+                    failed.store(true, Ordering::Relaxed);
+                    return Err(e);
+                }
+            }
+        }
+    };
+    std::thread::scope(|scope| -> anyhow::Result<()> {
+        let handles: Vec<_> =
+            (0..threads.clamp(1, n.max(1))).map(|_| scope.spawn(worker)).collect();
+        let mut first = Ok(());
+        for h in handles {
+            let res = h.join().map_err(|_| anyhow::anyhow!("a worker thread panicked"))?;
+            if first.is_ok() {
+                first = res;
+            }
+        }
+        first
+    })?;
+    Ok(slots
+        .into_inner()
+        .expect("the workers are done")
+        .into_iter()
+        .map(|v| v.expect("every index done"))
+        .collect())
 }
 
 /// Cases planned at once: one per core (`std::thread::available_parallelism`), or
