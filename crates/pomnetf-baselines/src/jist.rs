@@ -74,7 +74,7 @@ pub struct JistConfig {
     pub max_iterations: usize,
     /// Work budget: extensions of all the trees of one call (the whole path's and decouple's
     /// halves'); once spent, no further half is planned and a call without a plan fails with
-    /// `FailureReason::WorkBudget`. Default: 40 000.
+    /// `FailureReason::WorkBudget`. Default: 20 000.
     pub max_total_iterations: usize,
     /// Largest translation of the object in one extension, m. Default: 0.02.
     pub step: Real,
@@ -113,7 +113,7 @@ impl Default for JistConfig {
             seed: 0,
             navigation: NavigationConfig::default(),
             max_iterations: 4000,
-            max_total_iterations: 40_000,
+            max_total_iterations: 20_000,
             step: 0.02,
             rotation_step: 0.1,
             lookahead: 0.05,

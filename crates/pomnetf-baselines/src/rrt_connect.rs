@@ -61,7 +61,7 @@ pub struct RrtConnectConfig {
     pub max_iterations: usize,
     /// Work budget: iterations of all the trees of one call (the whole path's and decouple's
     /// halves'); once spent, no further half is planned and a call without a plan fails with
-    /// `FailureReason::WorkBudget`. Default: 60 000.
+    /// `FailureReason::WorkBudget`. Default: 30 000.
     pub max_total_iterations: usize,
     /// Largest translation of one extension, m. Default: 0.05.
     pub range: Real,
@@ -118,7 +118,7 @@ impl Default for RrtConnectConfig {
         RrtConnectConfig {
             seed: 0,
             max_iterations: 20_000,
-            max_total_iterations: 60_000,
+            max_total_iterations: 30_000,
             range: 0.05,
             range_rotation: 0.25,
             uniform_rotation: 0.25,

@@ -178,15 +178,16 @@ pub struct OManipConfig {
     pub object_check: ValidationConfig,
     /// Work budget: grasps tried along object paths over the call (each [`OManipStats::grasps_tried`],
     /// most refused at the ends without IK); past it the call fails with
-    /// [`FailureReason::WorkBudget`]. Default: 400 000 (the quick profile's solved plans took at
-    /// most 200 124).
+    /// [`FailureReason::WorkBudget`]. Default: 250 000 (the quick profile's solved plans under
+    /// its former 5 s wall clock took at most 200 124).
     pub max_grasp_tries: usize,
     /// Work budget: IK waypoints solved over the call ([`OManipStats::waypoints`], the bulk of
-    /// OManip's work). Default: 400 000 (solved plans of the quick profile: at most 287 886; on
-    /// a 2-core laptop about 60 000 a second).
+    /// OManip's work). Default: 250 000 (solved plans of the quick profile under its former 5 s
+    /// wall clock: at most 287 886, all but one below 140 000; on a 2-core laptop about 60 000
+    /// a second).
     pub max_ik_waypoints: usize,
     /// Work budget: object paths asked of the path function over the call (decouple's
-    /// halves, [`OManipStats::replans`]). Default: 2 000 (solved plans of the quick profile: at
+    /// halves, [`OManipStats::replans`]). Default: 1 500 (solved plans of the quick profile: at
     /// most 1 159).
     pub max_replans: usize,
 }
@@ -241,9 +242,9 @@ impl Default for OManipConfig {
             ik: IkConfig { restarts: 10, ..IkConfig::default() },
             path_check: PathCheckConfig::default(),
             object_check: ValidationConfig::default(),
-            max_grasp_tries: 400_000,
-            max_ik_waypoints: 400_000,
-            max_replans: 2_000,
+            max_grasp_tries: 250_000,
+            max_ik_waypoints: 250_000,
+            max_replans: 1_500,
         }
     }
 }

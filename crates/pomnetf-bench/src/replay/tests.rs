@@ -15,7 +15,8 @@ fn tiny_profile() -> Profile {
     profile.cases.per_scene = 3;
     profile.data.tuples_per_object = 200;
     profile.train.steps = 5;
-    profile.planning.time_limit_s = 5.0;
+    // A safety net only: the work budgets decide, so a loaded machine gets the same outcomes.
+    profile.planning.time_limit_s = 120.0;
     profile
 }
 

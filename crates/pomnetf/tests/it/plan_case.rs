@@ -15,7 +15,8 @@ fn tiny_run(out: &std::path::Path) -> (Profile, String) {
     profile.methods = vec![Method::Jist];
     profile.unseen_objects = Vec::new();
     profile.cases.per_scene = 2;
-    profile.planning.time_limit_s = 5.0;
+    // A safety net only: the work budgets decide, so a loaded machine gets the same outcomes.
+    profile.planning.time_limit_s = 120.0;
     let opts = RunOptions {
         profile: profile.clone(),
         scenes: None,
