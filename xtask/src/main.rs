@@ -10,6 +10,9 @@
 //!   (`record.rs`: commit, date, machine, command and the whole `results.json`); it refuses a
 //!   tree with uncommitted changes to tracked files unless `--allow-dirty`; `--note TEXT` adds
 //!   a note to it.
+//!   `--max-steps N` and `--max-cases N` cap every field's steps and the cases per scene (a smoke
+//!   of a profile's stages, e.g. `--profile paper --scenes tabletop --max-steps 20 --max-cases
+//!   5`), into `target/pomnetf/<profile>-capped`.
 //! - `reproduce-table2 [same flags]`: trains (or reuses) the field methods' fields and renders
 //!   the training hours beside the paper's into `target/pomnetf/table2.{md,json}`.
 //! - `readme [--check]`: renders README.md's results (between `<!-- results:begin -->` and
@@ -37,7 +40,8 @@ mod tidy;
 
 const USAGE: &str = "usage: cargo xtask <reproduce-table1 | reproduce-table2> \
                      [--profile quick|smoke|paper|FILE] [--scenes a,b] [--methods a,b] \
-                     [--objects-dir DIR] [--check-plans] [--record PATH [--allow-dirty] \
+                     [--objects-dir DIR] [--check-plans] [--max-steps N] [--max-cases N] \
+                     [--record PATH [--allow-dirty] \
                      [--note TEXT]]\n       cargo xtask readme [--check]\n       cargo xtask \
                      record --from RESULTS --commit C --command CMD --date D --out PATH \
                      [--note TEXT]\n       cargo xtask bench-check [--update] \
@@ -93,6 +97,9 @@ struct Flags {
     allow_dirty: bool,
     /// The record's note.
     note: Option<String>,
+    /// Caps of a smoke of a profile's stages (`pomnetf-bench --max-steps / --max-cases`).
+    max_steps: Option<String>,
+    max_cases: Option<String>,
 }
 
 fn parse_flags(args: &[String]) -> anyhow::Result<Flags> {
@@ -118,6 +125,8 @@ fn parse_flags(args: &[String]) -> anyhow::Result<Flags> {
             "--objects-dir" => &mut flags.objects_dir,
             "--record" => &mut flags.record,
             "--note" => &mut flags.note,
+            "--max-steps" => &mut flags.max_steps,
+            "--max-cases" => &mut flags.max_cases,
             _ => bail!("unknown flag `{flag}`\n{USAGE}"),
         };
         let value = match inline {
@@ -179,6 +188,8 @@ fn reproduce(args: &[String], table: Table) -> anyhow::Result<()> {
         ("--scenes", &flags.scenes),
         ("--methods", &flags.methods),
         ("--objects-dir", &flags.objects_dir),
+        ("--max-steps", &flags.max_steps),
+        ("--max-cases", &flags.max_cases),
     ] {
         if let Some(v) = value {
             run.args([flag, v]);

@@ -37,6 +37,13 @@ struct Cli {
     /// meshes when `../shared` is there); fail when it finds a violation.
     #[arg(long)]
     check_plans: bool,
+    /// Caps every field method's training steps (a smoke of a profile's stages); the run then
+    /// goes to `target/pomnetf/<profile>-capped`, apart from the profile's own artefacts.
+    #[arg(long)]
+    max_steps: Option<usize>,
+    /// Caps the cases per scene (as `--max-steps`, into `<profile>-capped`).
+    #[arg(long)]
+    max_cases: Option<usize>,
     /// The output folder (default: `target/pomnetf/<profile>`).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -57,7 +64,12 @@ fn main() -> ExitCode {
 }
 
 fn run_cli(cli: &Cli) -> anyhow::Result<PathBuf> {
-    let profile = Profile::resolve(&cli.profile)?;
+    let mut profile = Profile::resolve(&cli.profile)?;
+    if cli.max_steps.is_some() || cli.max_cases.is_some() {
+        profile = profile
+            .capped(cli.max_steps, cli.max_cases)
+            .map_err(|e| anyhow::anyhow!("--max-steps / --max-cases: {e:#}"))?;
+    }
     let methods = match &cli.methods {
         Some(names) => {
             let mut res = Vec::with_capacity(names.len());

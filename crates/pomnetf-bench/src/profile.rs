@@ -255,6 +255,33 @@ impl Profile {
         Ok(())
     }
 
+    /// This profile with every field method's steps at most `max_steps` and at most
+    /// `max_cases` cases per scene, named `<name>-capped` (its artefacts apart from the
+    /// profile's own): a smoke of the profile's stages at its other sizes.
+    pub fn capped(
+        &self,
+        max_steps: Option<usize>,
+        max_cases: Option<usize>,
+    ) -> anyhow::Result<Profile> {
+        let mut p = self.clone();
+        p.name = format!("{}-capped", self.name);
+        if let Some(cap) = max_steps {
+            p.train.steps = p.train.steps.min(cap);
+            for steps in [
+                &mut p.train_steps.pom_netf,
+                &mut p.train_steps.p_ntfields,
+                &mut p.train_steps.ntfields,
+            ] {
+                *steps = steps.map(|s| s.min(cap));
+            }
+        }
+        if let Some(cap) = max_cases {
+            p.cases.per_scene = p.cases.per_scene.min(cap);
+        }
+        p.check()?;
+        Ok(p)
+    }
+
     /// The trainer of `variant`'s fields.
     pub fn train_config(&self, variant: Variant) -> TrainConfig {
         let steps = self.train_steps.of(variant).unwrap_or(self.train.steps);

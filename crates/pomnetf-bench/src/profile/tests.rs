@@ -61,3 +61,26 @@ fn methods_parse_their_names() {
     assert_eq!(Method::parse("prm"), None);
     assert!(Method::PomNetf.variant().is_some() && Method::Jist.variant().is_none());
 }
+
+#[test]
+fn a_capped_profile_keeps_its_other_sizes_and_its_own_folder() {
+    let paper = Profile::resolve("paper").unwrap();
+    let capped = paper.capped(Some(20), Some(5)).unwrap();
+    assert_eq!(capped.name, "paper-capped");
+    for v in [Variant::PomNetf, Variant::PNtfields, Variant::Ntfields] {
+        assert_eq!(capped.train_config(v).steps, 20, "{v:?}: equal step budgets");
+    }
+    assert_eq!(capped.cases.per_scene, 5);
+    assert_eq!(capped.data, paper.data);
+    assert_eq!(capped.seen_objects, paper.seen_objects);
+    let quick = Profile::resolve("quick").unwrap();
+    let few = quick.capped(Some(1000), None).unwrap();
+    assert_eq!(few.train_config(Variant::PomNetf).steps, 1000);
+    assert_eq!(
+        few.train_config(Variant::PNtfields).steps,
+        quick.train_config(Variant::PNtfields).steps
+    );
+    assert_eq!(few.cases.per_scene, quick.cases.per_scene);
+    let err = format!("{:#}", quick.capped(Some(0), None).unwrap_err());
+    assert!(err.contains("steps"), "{err}");
+}
