@@ -7,10 +7,10 @@
 //! free grasp. [`hold_at`] answers that question for one pose.
 
 use pomnetf_geometry::{Object, Pose, Real, Scene};
-use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::collision::{Attached, CollisionConfig, CollisionWorkspace, check_q};
 use pomnetf_kinematics::grasp::Grasp;
 use pomnetf_kinematics::ik::{self, IkConfig, IkWorkspace};
+use pomnetf_kinematics::{Robot, ToolBody};
 use rand::Rng;
 
 /// How hard [`hold_at`] looks.
@@ -47,13 +47,19 @@ pub fn hold_at(
         if (target.translation.vector - center).norm() > bound {
             continue;
         }
+        // The fingers closed on the object, at the grasp's width.
+        let holding = robot.with_opening(grasp.width);
+        // The hand's own body in an obstacle at the target: no configuration holds the object
+        // there (the same shapes and margin as the check below), so no IK is tried. Most
+        // grasps of an object resting on a support end here.
+        if ToolBody::new(&holding).hits_scene(scene, &target, cfg.collision.margin).is_some() {
+            continue;
+        }
         let report = ik::solve_with(robot, &target, &home, &cfg.ik, rng, &mut ik_ws, &mut q);
         if !report.solved {
             continue;
         }
         let attached = Attached { object, tool_from_obj: grasp.obj_from_grasp.inverse() };
-        // The fingers closed on the object, at the grasp's width.
-        let holding = robot.with_opening(grasp.width);
         if check_q(&holding, scene, &q, Some(&attached), &cfg.collision, &mut collision_ws)
             .is_none()
         {
