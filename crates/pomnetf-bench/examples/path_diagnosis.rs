@@ -30,6 +30,9 @@ use rand_chacha::ChaCha8Rng;
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
+/// Per case: the field planner solved it, RRT-Connect solved it, the two paths' stats.
+type Row = (bool, bool, Option<PathStats>, Option<PathStats>);
+
 #[derive(Debug, Default, Clone, Copy)]
 struct PathStats {
     length: Real,
@@ -114,7 +117,7 @@ fn main() -> anyhow::Result<()> {
     let field_records = records(&run, &scene, method)?;
     let rrt_records = records(&run, &scene, Method::RrtConnect)?;
     let rrt_cfg = RrtConnectConfig::default();
-    let mut rows = Vec::new();
+    let mut rows: Vec<Row> = Vec::new();
     for (i, q) in cases.queries.iter().enumerate() {
         let k = q.object;
         let mut problem = Problem::new(&scene, &objects[k], &robot, &grasps[k], q.start, q.goal)?
@@ -160,18 +163,17 @@ fn main() -> anyhow::Result<()> {
         );
         rows.push((fr.solved, rr.solved, f, r));
     }
-    let mean =
-        |sel: &dyn Fn(&(bool, bool, Option<PathStats>, Option<PathStats>)) -> Option<PathStats>| {
-            let v: Vec<PathStats> = rows.iter().filter_map(sel).collect();
-            let n = v.len().max(1) as Real;
-            (
-                v.len(),
-                v.iter().map(|s| s.length).sum::<Real>() / n,
-                v.iter().map(|s| s.rotation).sum::<Real>() / n,
-                100.0 * v.iter().map(|s| s.held_share).sum::<Real>() / n,
-                v.iter().map(|s| s.longest_gap).sum::<Real>() / n,
-            )
-        };
+    let mean = |sel: &dyn Fn(&Row) -> Option<PathStats>| {
+        let v: Vec<PathStats> = rows.iter().filter_map(sel).collect();
+        let n = v.len().max(1) as Real;
+        (
+            v.len(),
+            v.iter().map(|s| s.length).sum::<Real>() / n,
+            v.iter().map(|s| s.rotation).sum::<Real>() / n,
+            100.0 * v.iter().map(|s| s.held_share).sum::<Real>() / n,
+            v.iter().map(|s| s.longest_gap).sum::<Real>() / n,
+        )
+    };
     for (what, m) in [
         ("field path, field solved", mean(&|r| r.2.filter(|_| r.0))),
         ("field path, field failed", mean(&|r| r.2.filter(|_| !r.0))),

@@ -27,7 +27,7 @@ struct Cli {
     #[arg(long, value_delimiter = ',')]
     methods: Option<Vec<String>>,
     /// Read the objects from `<DIR>/<name>.obj` (e.g. `../shared/assets/ycb`), not the
-    /// embedded models.
+    /// embedded models; the run goes to `target/pomnetf/<profile>-<DIR's name>`.
     #[arg(long)]
     objects_dir: Option<PathBuf>,
     /// Train the field methods' fields only (Table II).
@@ -87,7 +87,8 @@ fn run_cli(cli: &Cli) -> anyhow::Result<PathBuf> {
         None => None,
     };
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let out = cli.out.clone().unwrap_or_else(|| root.join("target/pomnetf").join(&profile.name));
+    let run_name = pomnetf_bench::profile::run_name(&profile, cli.objects_dir.as_deref());
+    let out = cli.out.clone().unwrap_or_else(|| root.join("target/pomnetf").join(&run_name));
     let opts = RunOptions {
         profile,
         scenes: cli.scenes.clone(),

@@ -298,6 +298,16 @@ impl Profile {
     }
 }
 
+/// The folder name of a run of `profile` under `target/pomnetf/`: the profile's name, and for a
+/// run on other meshes (`--objects-dir DIR`) `<name>-<DIR's last component>` (e.g.
+/// `quick-ycb`), so that it keeps its artefacts apart from the profile's own run.
+pub fn run_name(profile: &Profile, objects_dir: Option<&Path>) -> String {
+    match objects_dir.and_then(|d| d.file_name()) {
+        Some(dir) => format!("{}-{}", profile.name, dir.to_string_lossy()),
+        None => profile.name.clone(),
+    }
+}
+
 /// `data/profiles` of this repository.
 pub fn profiles_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data/profiles")

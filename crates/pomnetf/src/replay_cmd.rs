@@ -49,7 +49,8 @@ pub(crate) fn run_case(args: &CaseArgs, out: Option<&Path>) -> anyhow::Result<Va
     let method = args.method.as_deref().map(parse_method).transpose()?;
     let profile = Profile::resolve(args.profile.as_deref().unwrap_or("quick"))?;
     let out_dir = args.out_dir.clone().unwrap_or_else(|| PathBuf::from("target/pomnetf"));
-    let run_dir = out_dir.join(&profile.name);
+    let run_dir =
+        out_dir.join(pomnetf_bench::profile::run_name(&profile, args.objects_dir.as_deref()));
     let opts = ReplayOptions {
         profile,
         run_dir: run_dir.clone(),

@@ -84,3 +84,11 @@ fn a_capped_profile_keeps_its_other_sizes_and_its_own_folder() {
     let err = format!("{:#}", quick.capped(Some(0), None).unwrap_err());
     assert!(err.contains("steps"), "{err}");
 }
+
+#[test]
+fn a_run_on_other_meshes_has_its_own_folder() {
+    let quick = Profile::resolve("quick").unwrap();
+    assert_eq!(run_name(&quick, None), "quick");
+    assert_eq!(run_name(&quick, Some(Path::new("../shared/assets/ycb"))), "quick-ycb");
+    assert_eq!(run_name(&quick, Some(Path::new("/data/meshes/"))), "quick-meshes");
+}
