@@ -163,9 +163,11 @@ const CROSSING_TRIES: usize = 2000;
 /// reachable by `reach` and accepted by `accept(object index, pose)` (asked about a start
 /// before its goal is drawn), at least `min_separation` apart, and whose straight carry
 /// ([`straight_carry_is_free`]) meets an obstacle. While fewer than `turn_share` of the cases
-/// so far turn by `turn`, the next one must. The same seed gives the same cases. A case whose
-/// object has no rests, or for which no pair is found in 2000 tries, is skipped. Empty when
-/// the scene declares no crossings.
+/// so far turn by `turn`, the next one must. The same seed gives the same cases. An object
+/// without rests, or for which no pair is found in 2000 tries (the Panda holds a softball or a
+/// fork lying flat nowhere), is given up for the scene and the turn goes on to the next
+/// object, so there are `n` cases while any object has one; fewer only when every object is
+/// given up. Empty when the scene declares no crossings.
 pub fn crossing_queries(
     scene: &Scene,
     objects: &[Object],
@@ -183,10 +185,21 @@ pub fn crossing_queries(
         objects.iter().map(|o| Rests::new(o, &RestConfig::default()).ok()).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut turned = 0usize;
-    for i in 0..n {
-        let k = i % objects.len();
-        let (object, Some(rests)) = (&objects[k], &rests[k]) else { continue };
-        let crossing = scene.crossings[i % scene.crossings.len()];
+    let mut given_up = vec![false; objects.len()];
+    let mut turn_of = 0usize;
+    while res.len() < n {
+        let Some(k) =
+            (0..objects.len()).map(|j| (turn_of + j) % objects.len()).find(|&k| !given_up[k])
+        else {
+            break;
+        };
+        turn_of = k + 1;
+        let (object, Some(rests)) = (&objects[k], &rests[k]) else {
+            given_up[k] = true;
+            continue;
+        };
+        let crossing = scene.crossings[res.len() % scene.crossings.len()];
+        let before = res.len();
         let must_turn = (turned as Real) < cfg.turn_share * (res.len() + 1) as Real;
         let draw = |rng: &mut ChaCha8Rng, region: usize| {
             let r = &scene.regions[region];
@@ -219,6 +232,9 @@ pub fn crossing_queries(
                 regions: Some([a, b]),
             });
             break;
+        }
+        if res.len() == before {
+            given_up[k] = true;
         }
     }
     res

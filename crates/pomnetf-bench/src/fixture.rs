@@ -9,8 +9,12 @@ use pomnetf_geometry::dataset::{self, Dataset, DatasetConfig};
 use pomnetf_geometry::sample::PairSamplerConfig;
 use pomnetf_geometry::{AlwaysReachable, Object, Reachability, Scene};
 
+/// The dataset file of a field folder.
+pub const DATA_FILE: &str = "data.safetensors";
+
 /// The dataset at `path` when it was made from these inputs (scene, objects, reachability,
-/// settings), else a new one written there. Returns it and whether it was reused.
+/// settings), else a copy of a sibling field folder's dataset of the same inputs, else a new
+/// one written there. Returns it and whether it was reused (or copied).
 pub fn dataset_for(
     scene: &Scene,
     objects: &[Object],
@@ -19,18 +23,41 @@ pub fn dataset_for(
     path: &Path,
     progress: bool,
 ) -> anyhow::Result<(Dataset, bool)> {
-    if let Some(data) = path.exists().then(|| dataset::read(path).ok()).flatten() {
+    let matches = |data: &Dataset| {
         let h = &data.header;
         let same_objects = h.objects.len() == objects.len()
             && h.objects
                 .iter()
                 .zip(objects)
                 .all(|(e, o)| e.name == o.name && e.digest == o.digest());
-        if h.scene_digest == scene.digest()
+        h.scene_digest == scene.digest()
             && same_objects
             && h.config == *cfg
             && h.reachability == reach.identity()
+    };
+    if let Some(data) = path.exists().then(|| dataset::read(path).ok()).flatten()
+        && matches(&data)
+    {
+        return Ok((data, true));
+    }
+    // The fields of one scene (the three variants) share their data: a sibling folder's
+    // dataset of the same inputs is copied, not generated again.
+    let siblings = path
+        .parent()
+        .and_then(Path::parent)
+        .and_then(|fields| std::fs::read_dir(fields).ok())
+        .into_iter()
+        .flatten()
+        .filter_map(|e| e.ok().map(|e| e.path().join(DATA_FILE)))
+        .filter(|p| p != path && p.exists());
+    let mut candidates: Vec<_> = siblings.collect();
+    candidates.sort();
+    for other in candidates {
+        if let Ok(data) = dataset::read(&other)
+            && matches(&data)
         {
+            let bytes = std::fs::read(&other).with_context(|| format!("{}", other.display()))?;
+            dataset::write_atomic(path, &bytes).with_context(|| format!("{}", path.display()))?;
             return Ok((data, true));
         }
     }
@@ -70,8 +97,7 @@ pub fn trained_field(
         resume = state.same_settings && state.same_data;
     }
     std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
-    let (data, _) =
-        dataset_for(scene, objects, reach, data_cfg, &dir.join("data.safetensors"), progress)?;
+    let (data, _) = dataset_for(scene, objects, reach, data_cfg, &dir.join(DATA_FILE), progress)?;
     let report = train(scene, &data, train_cfg, dir, resume, progress)?;
     Ok(TrainedField { dir: dir.to_path_buf(), report: Some(report) })
 }
@@ -136,13 +162,7 @@ fn field_state(
             && meta.objects.iter().map(String::as_str).eq(names.iter().copied())
             && meta.train == *train_cfg,
         finished: meta.step >= train_cfg.steps || meta.train_seconds >= train_cfg.max_seconds,
-        same_data: dataset_for_matches(
-            scene,
-            objects,
-            reach,
-            data_cfg,
-            &dir.join("data.safetensors"),
-        ),
+        same_data: dataset_for_matches(scene, objects, reach, data_cfg, &dir.join(DATA_FILE)),
     })
 }
 
@@ -185,3 +205,6 @@ pub fn bench_field(scene: &Scene, objects: &[Object]) -> anyhow::Result<PathBuf>
     trained_field(scene, objects, &AlwaysReachable, &data, &train, &dir, true)?;
     Ok(dir)
 }
+
+#[cfg(test)]
+mod tests;

@@ -157,3 +157,32 @@ fn crossing_cases_rest_in_their_regions_half_turn_and_none_is_a_straight_carry()
     let mut all = |_: usize, _: &Pose| true;
     assert!(crossing_queries(&bare, &objects, &AlwaysReachable, 4, 5, &cfg, &mut all).is_empty());
 }
+
+/// An object the arm holds nowhere (the filter refuses it) is given up, and the cases go on in
+/// turn over the others until there are as many as asked.
+#[test]
+fn an_object_held_nowhere_is_given_up_and_the_others_fill_the_cases() {
+    let scene = Scene::builtin("tabletop").unwrap();
+    let objects: Vec<Object> = ["061_foam_brick", "004_sugar_box", "077_rubiks_cube"]
+        .iter()
+        .map(|n| Object::builtin(n).unwrap())
+        .collect();
+    let cfg = CrossingConfig::default();
+    let mut asked_about_sugar = 0;
+    let mut refuse_sugar = |k: usize, _: &Pose| {
+        asked_about_sugar += usize::from(k == 1);
+        k != 1
+    };
+    let cases = crossing_queries(&scene, &objects, &AlwaysReachable, 7, 5, &cfg, &mut refuse_sugar);
+    assert_eq!(cases.len(), 7, "as many cases as asked");
+    let order: Vec<usize> = cases.iter().map(|q| q.object).collect();
+    assert_eq!(order, [0, 2, 0, 2, 0, 2, 0], "the others in turn");
+    // Given up after one case's tries, not asked again.
+    assert!(
+        asked_about_sugar > 0 && asked_about_sugar <= super::CROSSING_TRIES,
+        "{asked_about_sugar}"
+    );
+    // Nobody held anywhere: no cases, and it ends.
+    let mut none = |_: usize, _: &Pose| false;
+    assert!(crossing_queries(&scene, &objects, &AlwaysReachable, 3, 5, &cfg, &mut none).is_empty());
+}
