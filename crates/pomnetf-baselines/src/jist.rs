@@ -38,22 +38,22 @@
 //! safety net.
 
 use std::collections::HashMap;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use pomnetf_geometry::sample::uniform_pose;
 use pomnetf_geometry::{Pose, Real};
 use pomnetf_plan::{
-    Budget, FailureReason, FlowStats, FlowStop, OManipConfig, OManipOutcome, PlanOutcome,
-    PlanStats, PlanTail, PlanValidationConfig, Planner, Problem, Result, RmpConfig, deadline_after,
-    lifted_ends, omanip, splice,
+    Budget, FailureReason, FlowStats, FlowStop, OManipConfig, PlanOutcome, PlanStats, PlanTail,
+    PlanValidationConfig, Planner, Problem, Result, RmpConfig, deadline_after, lifted_ends, splice,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
+use crate::halves::{TreeBudget, omanip_with_tree_halves};
 use crate::navigation::{NavigationConfig, NavigationFunction};
 use crate::nn::PoseTree;
-use crate::rrt_connect::{derived_seed, invalid, shortcut_path};
+use crate::rrt_connect::{invalid, shortcut_path};
 use crate::space::ObjectSpace;
 
 /// The JIST-based planner: a guided tree over object poses, then OManip.
@@ -240,7 +240,6 @@ impl Planner for Jist {
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
         let top_max = cfg.max_iterations.min(cfg.max_total_iterations);
         let mut path = object_path(&space, &grid, from, to, cfg, top_max, &mut rng, deadline);
-        let mut iterations = path.iterations;
         let met = !path.poses.is_empty();
         stats.flow = Some(FlowStats {
             stop: if met { FlowStop::Met } else { FlowStop::StepLimit },
@@ -275,57 +274,38 @@ impl Planner for Jist {
         }
         let top_path = path_started.elapsed();
         // Decouple's halves by the same tree, the grid retargeted to each half's goal (cached
-        // by the goal's cell: halves share their ends).
-        let omanip_started = Instant::now();
-        let mut half_paths = Duration::ZERO;
-        let mut halves = 0u64;
-        let mut spent = false;
+        // by the goal's position: halves share their ends).
         let mut navs: HashMap<[u64; 3], NavigationFunction> = HashMap::new();
-        let mut replan = |a: &Pose, b: &Pose| {
-            let left = cfg.max_total_iterations.saturating_sub(iterations);
-            if left == 0 {
-                spent = true;
-                return None;
-            }
-            let t = Instant::now();
-            halves += 1;
-            let key = [b.x, b.y, b.z].map(Real::to_bits);
-            let nav = navs.entry(key).or_insert_with(|| {
-                grid.retarget(&a.position().into(), &b.position().into(), &cfg.navigation)
-            });
-            let mut rng = ChaCha8Rng::seed_from_u64(derived_seed(cfg.seed, halves));
-            let max = cfg.max_iterations.min(left);
-            let mut half = object_path(&space, nav, a, b, cfg, max, &mut rng, deadline);
-            iterations += half.iterations;
-            let res = (!half.poses.is_empty()).then(|| {
-                let (attempts, safe) = (cfg.shortcut_attempts, cfg.safe_clearance);
-                shortcut_path(&space, &mut half.poses, attempts, safe, &mut rng, deadline);
-                half.poses
-            });
-            half_paths += t.elapsed();
-            res
-        };
         let poses = splice(start, lifted_start.is_some(), path.poses, goal, lifted_goal.is_some());
-        let outcome = omanip(problem, &poses, &mut replan, &cfg.omanip, deadline)?;
-        stats.timings.flow_s = (top_path + half_paths).as_secs_f64();
-        stats.timings.omanip_s = omanip_started.elapsed().saturating_sub(half_paths).as_secs_f64();
-        match outcome {
-            OManipOutcome::Solved(solution) => {
-                stats.omanip = solution.stats;
-                Ok(tail.finish(problem, solution.segments, solution.regrasps, stats))
-            }
-            OManipOutcome::Failed(mut f) => {
-                stats.omanip = f.stats;
-                // No arm motion after the trees' budget ran out: the budget decided it.
-                if spent && matches!(f.reason, FailureReason::NoArmMotion { .. }) {
-                    f.reason = FailureReason::WorkBudget {
-                        budget: Budget::TreeIterations,
-                        limit: cfg.max_total_iterations,
-                    };
-                }
-                Ok(tail.fail(f.reason, stats))
-            }
-        }
+        let budget = TreeBudget {
+            seed: cfg.seed,
+            per_tree: cfg.max_iterations,
+            total: cfg.max_total_iterations,
+            used: path.iterations,
+        };
+        omanip_with_tree_halves(
+            problem,
+            &tail,
+            stats,
+            &poses,
+            &cfg.omanip,
+            deadline,
+            budget,
+            top_path,
+            |a, b, max, rng| {
+                let key = [b.x, b.y, b.z].map(Real::to_bits);
+                let nav = navs.entry(key).or_insert_with(|| {
+                    grid.retarget(&a.position().into(), &b.position().into(), &cfg.navigation)
+                });
+                let mut half = object_path(&space, nav, a, b, cfg, max, rng, deadline);
+                let path = (!half.poses.is_empty()).then(|| {
+                    let (attempts, safe) = (cfg.shortcut_attempts, cfg.safe_clearance);
+                    shortcut_path(&space, &mut half.poses, attempts, safe, rng, deadline);
+                    half.poses
+                });
+                (path, half.iterations)
+            },
+        )
     }
 }
 

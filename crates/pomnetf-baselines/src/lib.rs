@@ -5,6 +5,7 @@
     reason = "the Planner trait returns pomnetf_plan::Error unboxed; its constructors do the same"
 )]
 
+mod halves;
 pub mod jist;
 pub mod jist_arm;
 pub mod navigation;

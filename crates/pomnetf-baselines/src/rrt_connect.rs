@@ -27,19 +27,19 @@
 //! - Decouple's halves (OManip) are planned by RRT-Connect too, with seeds derived from the
 //!   planner's.
 
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use pomnetf_geometry::sample::uniform_pose;
 use pomnetf_geometry::{Pose, Real};
 use pomnetf_plan::{
-    Budget, Error, FailureReason, FlowStats, FlowStop, OManipConfig, OManipOutcome, PlanOutcome,
-    PlanStats, PlanValidationConfig, Planner, Problem, Result, RmpConfig, lifted_ends, omanip,
-    splice,
+    Budget, Error, FailureReason, FlowStats, FlowStop, OManipConfig, PlanOutcome, PlanStats,
+    PlanValidationConfig, Planner, Problem, Result, RmpConfig, lifted_ends, splice,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
+use crate::halves::{TreeBudget, omanip_with_tree_halves};
 use crate::nn::PoseTree;
 use crate::space::ObjectSpace;
 use pomnetf_plan::{PlanTail, deadline_after};
@@ -208,7 +208,6 @@ impl Planner for RrtConnect {
             &mut rng,
             deadline,
         );
-        let mut iterations = path.iterations;
         let stop = match path.stop {
             RrtStop::Connected => FlowStop::Met,
             RrtStop::IterationLimit | RrtStop::TimeLimit => FlowStop::StepLimit,
@@ -245,56 +244,31 @@ impl Planner for RrtConnect {
         }
         let top_path = path_started.elapsed();
         // Decouple's halves by RRT-Connect as well, timed into flow_s.
-        let omanip_started = Instant::now();
-        let mut half_paths = Duration::ZERO;
-        let mut halves = 0u64;
-        let mut spent = false;
-        let mut replan = |a: &Pose, b: &Pose| {
-            let left = cfg.max_total_iterations.saturating_sub(iterations);
-            if left == 0 {
-                spent = true;
-                return None;
-            }
-            let t = Instant::now();
-            halves += 1;
-            let mut rng = ChaCha8Rng::seed_from_u64(derived_seed(cfg.seed, halves));
-            let max = cfg.max_iterations.min(left);
-            let mut half = object_path_within(&space, a, b, cfg, max, &mut rng, deadline);
-            iterations += half.iterations;
-            let res = (half.stop == RrtStop::Connected).then(|| {
-                shortcut(&space, &mut half.poses, cfg, &mut rng, deadline);
-                half.poses
-            });
-            half_paths += t.elapsed();
-            res
-        };
         let poses = splice(start, lifted_start.is_some(), path.poses, goal, lifted_goal.is_some());
-        let outcome = omanip(problem, &poses, &mut replan, &cfg.omanip, deadline)?;
-        // OManip without an arm motion after the trees' budget ran out: the budget decided it.
-        let outcome = match outcome {
-            OManipOutcome::Failed(mut f)
-                if spent && matches!(f.reason, FailureReason::NoArmMotion { .. }) =>
-            {
-                f.reason = FailureReason::WorkBudget {
-                    budget: Budget::TreeIterations,
-                    limit: cfg.max_total_iterations,
-                };
-                OManipOutcome::Failed(f)
-            }
-            other => other,
+        let budget = TreeBudget {
+            seed: cfg.seed,
+            per_tree: cfg.max_iterations,
+            total: cfg.max_total_iterations,
+            used: path.iterations,
         };
-        stats.timings.flow_s = (top_path + half_paths).as_secs_f64();
-        stats.timings.omanip_s = omanip_started.elapsed().saturating_sub(half_paths).as_secs_f64();
-        match outcome {
-            OManipOutcome::Solved(solution) => {
-                stats.omanip = solution.stats;
-                Ok(tail.finish(problem, solution.segments, solution.regrasps, stats))
-            }
-            OManipOutcome::Failed(f) => {
-                stats.omanip = f.stats;
-                Ok(tail.fail(f.reason, stats))
-            }
-        }
+        omanip_with_tree_halves(
+            problem,
+            &tail,
+            stats,
+            &poses,
+            &cfg.omanip,
+            deadline,
+            budget,
+            top_path,
+            |a, b, max, rng| {
+                let mut half = object_path_within(&space, a, b, cfg, max, rng, deadline);
+                let path = (half.stop == RrtStop::Connected).then(|| {
+                    shortcut(&space, &mut half.poses, cfg, rng, deadline);
+                    half.poses
+                });
+                (path, half.iterations)
+            },
+        )
     }
 }
 
