@@ -326,8 +326,16 @@ fn build(ctx: &Ctx<'_>, urdf: &urdf_rs::Robot) -> Result<Robot> {
         let link_data = &urdf.links[link];
         let shapes = link_shapes(ctx, link_data)?;
         for s in &shapes {
-            let _ =
-                write!(digest, "|shape {}:{:?}:{:?}", link_data.name, s.link_from_shape, s.source);
+            // A mesh hull by its file's name and its points, not the file's full path: the
+            // same robot in another checkout has the same digest (and reuses its caches).
+            let source = match &s.source {
+                ShapeSource::Primitive(p) => format!("{p:?}"),
+                ShapeSource::MeshHull { path, scale, hull_vertices } => format!(
+                    "MeshHull {:?} {scale:?} {hull_vertices}",
+                    path.file_name().unwrap_or_default()
+                ),
+            };
+            let _ = write!(digest, "|shape {}:{:?}:{source}", link_data.name, s.link_from_shape);
             if let (ShapeSource::MeshHull { .. }, Some(poly)) =
                 (&s.source, s.shape.as_convex_polyhedron())
             {

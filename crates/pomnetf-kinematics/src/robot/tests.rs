@@ -1,4 +1,5 @@
 use super::*;
+use crate::LoadOptions;
 use crate::fk::fk;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -105,4 +106,29 @@ fn self_collision_pairs_skip_adjacent_bodies() {
 fn digest_is_stable() {
     assert_eq!(Robot::panda().digest(), Robot::panda().digest());
     assert_eq!(digest_hex(b""), "cbf29ce484222325");
+}
+
+#[test]
+fn the_digest_does_not_depend_on_where_the_files_are() {
+    // The Panda's URDF and meshes copied to two folders: the same robot, the same digest (the
+    // caches keyed by it are reused by a checkout elsewhere).
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/robots/panda");
+    let copy = |dir: &std::path::Path| {
+        std::fs::create_dir_all(dir.join("meshes")).unwrap();
+        std::fs::copy(src.join("panda.urdf"), dir.join("panda.urdf")).unwrap();
+        for e in std::fs::read_dir(src.join("meshes")).unwrap() {
+            let e = e.unwrap();
+            std::fs::copy(e.path(), dir.join("meshes").join(e.file_name())).unwrap();
+        }
+        Robot::from_urdf_file(&dir.join("panda.urdf"), &LoadOptions::default()).unwrap()
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (copy(&tmp.path().join("a")), copy(&tmp.path().join("b/deeper")));
+    assert_eq!(a.digest(), b.digest());
+    // A mesh of other content is another robot.
+    let mesh = tmp.path().join("b/deeper/meshes/panda_link3.stl");
+    std::fs::copy(src.join("meshes/panda_link4.stl"), &mesh).unwrap();
+    let c = Robot::from_urdf_file(&tmp.path().join("b/deeper/panda.urdf"), &LoadOptions::default())
+        .unwrap();
+    assert_ne!(a.digest(), c.digest());
 }
