@@ -210,7 +210,11 @@ fn reproduce(args: &[String], table: Table) -> anyhow::Result<()> {
         .stderr(Stdio::inherit())
         .output()
         .with_context(|| format!("running {}", bin.display()))?;
-    if !out.status.success() {
+    // Exit code 3: the run is complete and its results written, but the oracle refused some
+    // of its plans; the tables and the record are still written (the refusals are in the
+    // record), and the command fails at the end.
+    let refused = out.status.code() == Some(ORACLE_REFUSED);
+    if !out.status.success() && !refused {
         bail!("{} failed ({})", bin.display(), out.status);
     }
     let results_path = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim().to_string());
@@ -247,8 +251,17 @@ fn reproduce(args: &[String], table: Table) -> anyhow::Result<()> {
              (commit both)"
         );
     }
+    if refused {
+        bail!(
+            "the oracle refused stored plans of this run (above; the tables and any record \
+             were written with the refusals)"
+        );
+    }
     Ok(())
 }
+
+/// `pomnetf-bench`'s exit code for a complete run whose plans the oracle refused.
+const ORACLE_REFUSED: i32 = 3;
 
 /// The commit of the checkout, with a digest of its uncommitted changes to tracked files when
 /// there are any (`<commit>+<digest>`); `None` outside a git checkout.

@@ -49,6 +49,9 @@ struct Cli {
     out: Option<PathBuf>,
 }
 
+/// The exit code of a complete run whose stored plans the oracle refused (results written).
+const ORACLE_REFUSED: u8 = 3;
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run_cli(&cli) {
@@ -58,7 +61,15 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::FAILURE
+            // The oracle refused plans of a run that is complete: its results path still goes
+            // to stdout, and the exit code (3; clap uses 2) tells a caller it may record them.
+            match e.downcast_ref::<pomnetf_bench::reproduce::OracleRefused>() {
+                Some(refused) => {
+                    println!("{}", refused.results.display());
+                    ExitCode::from(ORACLE_REFUSED)
+                }
+                None => ExitCode::FAILURE,
+            }
         }
     }
 }

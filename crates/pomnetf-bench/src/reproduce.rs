@@ -385,15 +385,39 @@ pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
                 }
             }
         }
-        anyhow::bail!(
-            "the oracle refuses stored plans of {} (record in {}):\n{}",
-            failed_checks.join(", "),
-            path.display(),
-            lines.join("\n")
+        return Err(
+            OracleRefused { results: path, methods: failed_checks, violations: lines }.into()
         );
     }
     Ok(res)
 }
+
+/// A run whose stored plans the oracle refused ([`RunOptions::check_plans`]): its results are
+/// written all the same (`results`), with the refusals in each method's `plan_check`, so a
+/// caller can still record them.
+#[derive(Debug)]
+pub struct OracleRefused {
+    /// The run's `results.json`.
+    pub results: PathBuf,
+    /// The refused `scene method` pairs.
+    pub methods: Vec<String>,
+    /// The first violations, one line each.
+    pub violations: Vec<String>,
+}
+
+impl std::fmt::Display for OracleRefused {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the oracle refuses stored plans of {} (record in {}):\n{}",
+            self.methods.join(", "),
+            self.results.display(),
+            self.violations.join("\n")
+        )
+    }
+}
+
+impl std::error::Error for OracleRefused {}
 
 fn stage(opts: &RunOptions, what: &str) {
     if opts.progress {
