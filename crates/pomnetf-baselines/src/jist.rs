@@ -50,7 +50,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
-use crate::halves::{TreeBudget, omanip_with_tree_halves};
+use crate::halves::{Half, TreeBudget, omanip_with_tree_halves};
 use crate::navigation::{NavigationConfig, NavigationFunction};
 use crate::nn::PoseTree;
 use crate::rrt_connect::{invalid, shortcut_path};
@@ -76,6 +76,11 @@ pub struct JistConfig {
     /// halves'); once spent, no further half is planned and a call without a plan fails with
     /// `FailureReason::WorkBudget`. Default: 20 000.
     pub max_total_iterations: usize,
+    /// Work budget: clearance queries (signed distances of the object) of all the trees and
+    /// shortcuts of one call (`ObjectSpace::with_query_budget`); once spent, every pose is
+    /// refused and a call without a plan fails with `FailureReason::WorkBudget`.
+    /// Default: 10 000 000 (about 10-30 s of queries on a 2-core laptop; docs/field-tuning.md).
+    pub max_clearance_queries: usize,
     /// Largest translation of the object in one extension, m. Default: 0.02.
     pub step: Real,
     /// Largest rotation of the object in one extension, rad. Default: 0.1.
@@ -114,6 +119,7 @@ impl Default for JistConfig {
             navigation: NavigationConfig::default(),
             max_iterations: 4000,
             max_total_iterations: 20_000,
+            max_clearance_queries: 10_000_000,
             step: 0.02,
             rotation_step: 0.1,
             lookahead: 0.05,
@@ -168,6 +174,7 @@ impl JistConfig {
         for (what, value) in [
             ("max_iterations", self.max_iterations),
             ("max_total_iterations", self.max_total_iterations),
+            ("max_clearance_queries", self.max_clearance_queries),
         ] {
             if value == 0 {
                 return Err(invalid(what, 0.0, "must be at least 1"));
@@ -223,7 +230,8 @@ impl Planner for Jist {
             return Ok(refused);
         }
         let mut stats = PlanStats::default();
-        let space = ObjectSpace::new(problem, &cfg.validation.object);
+        let space = ObjectSpace::new(problem, &cfg.validation.object)
+            .with_query_budget(cfg.max_clearance_queries);
         let path_started = Instant::now();
         let (start, goal) = (problem.start(), problem.goal());
         let [lifted_start, lifted_goal] = lifted_ends(problem, cfg.omanip.lift_height);
@@ -249,7 +257,13 @@ impl Planner for Jist {
         });
         if !met {
             stats.timings.flow_s = path_started.elapsed().as_secs_f64();
-            let reason = if Instant::now() > deadline {
+            stats.clearance_queries = space.queries();
+            let reason = if space.spent() {
+                FailureReason::WorkBudget {
+                    budget: Budget::ClearanceQueries,
+                    limit: cfg.max_clearance_queries,
+                }
+            } else if Instant::now() > deadline {
                 FailureReason::TimeLimit { elapsed_s: started.elapsed().as_secs_f64() }
             } else if path.iterations >= cfg.max_total_iterations {
                 FailureReason::WorkBudget {
@@ -282,7 +296,9 @@ impl Planner for Jist {
             per_tree: cfg.max_iterations,
             total: cfg.max_total_iterations,
             used: path.iterations,
+            queries: cfg.max_clearance_queries,
         };
+        stats.clearance_queries = space.queries();
         omanip_with_tree_halves(
             problem,
             &tail,
@@ -303,7 +319,7 @@ impl Planner for Jist {
                     shortcut_path(&space, &mut half.poses, attempts, safe, rng, deadline);
                     half.poses
                 });
-                (path, half.iterations)
+                Half::new(path, half.iterations, &space)
             },
         )
     }
@@ -356,7 +372,7 @@ pub fn object_path(
     let mut nn = PoseTree::new(w);
     nn.add(start);
     for iteration in 0..max_iterations {
-        if iteration % 8 == 0 && Instant::now() > deadline {
+        if space.spent() || (iteration % 8 == 0 && Instant::now() > deadline) {
             return JistPath { poses: Vec::new(), iterations: iteration, nodes: nodes.len(), gap };
         }
         let (from, target) = if rng.random::<Real>() < cfg.explore {

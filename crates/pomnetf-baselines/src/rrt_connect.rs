@@ -39,7 +39,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
-use crate::halves::{TreeBudget, omanip_with_tree_halves};
+use crate::halves::{Half, TreeBudget, omanip_with_tree_halves};
 use crate::nn::PoseTree;
 use crate::space::ObjectSpace;
 use pomnetf_plan::{PlanTail, deadline_after};
@@ -63,6 +63,11 @@ pub struct RrtConnectConfig {
     /// halves'); once spent, no further half is planned and a call without a plan fails with
     /// `FailureReason::WorkBudget`. Default: 30 000.
     pub max_total_iterations: usize,
+    /// Work budget: clearance queries (signed distances of the object) of all the trees and
+    /// shortcuts of one call ([`ObjectSpace::with_query_budget`]); once spent, every pose is
+    /// refused and a call without a plan fails with `FailureReason::WorkBudget`.
+    /// Default: 10 000 000 (about 10-30 s of queries on a 2-core laptop; docs/field-tuning.md).
+    pub max_clearance_queries: usize,
     /// Largest translation of one extension, m. Default: 0.05.
     pub range: Real,
     /// Largest rotation of one extension, rad. Default: 0.25.
@@ -107,7 +112,8 @@ pub struct RrtPath {
 pub enum RrtStop {
     /// The trees met.
     Connected,
-    /// [`RrtConnectConfig::max_iterations`] were made.
+    /// [`RrtConnectConfig::max_iterations`] were made, or the space's query budget is spent
+    /// ([`ObjectSpace::spent`]).
     IterationLimit,
     /// The deadline passed.
     TimeLimit,
@@ -119,6 +125,7 @@ impl Default for RrtConnectConfig {
             seed: 0,
             max_iterations: 20_000,
             max_total_iterations: 30_000,
+            max_clearance_queries: 10_000_000,
             range: 0.05,
             range_rotation: 0.25,
             uniform_rotation: 0.25,
@@ -155,6 +162,9 @@ impl RrtConnectConfig {
         }
         if self.max_total_iterations == 0 {
             return Err(invalid("max_total_iterations", 0.0, "must be at least 1"));
+        }
+        if self.max_clearance_queries == 0 {
+            return Err(invalid("max_clearance_queries", 0.0, "must be at least 1"));
         }
         self.omanip.check()
     }
@@ -193,7 +203,8 @@ impl Planner for RrtConnect {
             return Ok(refused);
         }
         let mut stats = PlanStats::default();
-        let space = ObjectSpace::new(problem, &cfg.validation.object);
+        let space = ObjectSpace::new(problem, &cfg.validation.object)
+            .with_query_budget(cfg.max_clearance_queries);
         let path_started = Instant::now();
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
         // The tree joins the poses lifted off the ends that are rests (`pomnetf_plan::rest`).
@@ -222,12 +233,19 @@ impl Planner for RrtConnect {
             RrtStop::Connected => {}
             RrtStop::TimeLimit => {
                 stats.timings.flow_s = path_started.elapsed().as_secs_f64();
+                stats.clearance_queries = space.queries();
                 let elapsed_s = started.elapsed().as_secs_f64();
                 return Ok(tail.fail(FailureReason::TimeLimit { elapsed_s }, stats));
             }
             RrtStop::IterationLimit => {
                 stats.timings.flow_s = path_started.elapsed().as_secs_f64();
-                let reason = if path.iterations >= cfg.max_total_iterations {
+                stats.clearance_queries = space.queries();
+                let reason = if space.spent() {
+                    FailureReason::WorkBudget {
+                        budget: Budget::ClearanceQueries,
+                        limit: cfg.max_clearance_queries,
+                    }
+                } else if path.iterations >= cfg.max_total_iterations {
                     FailureReason::WorkBudget {
                         budget: Budget::TreeIterations,
                         limit: cfg.max_total_iterations,
@@ -250,7 +268,9 @@ impl Planner for RrtConnect {
             per_tree: cfg.max_iterations,
             total: cfg.max_total_iterations,
             used: path.iterations,
+            queries: cfg.max_clearance_queries,
         };
+        stats.clearance_queries = space.queries();
         omanip_with_tree_halves(
             problem,
             &tail,
@@ -266,7 +286,7 @@ impl Planner for RrtConnect {
                     shortcut(&space, &mut half.poses, cfg, rng, deadline);
                     half.poses
                 });
-                (path, half.iterations)
+                Half::new(path, half.iterations, &space)
             },
         )
     }
@@ -323,6 +343,9 @@ pub fn object_path_within(
     for iteration in 0..max_iterations {
         if iteration % 8 == 0 && Instant::now() > deadline {
             return unconnected(RrtStop::TimeLimit, iteration, &trees, gap);
+        }
+        if space.spent() {
+            return unconnected(RrtStop::IterationLimit, iteration, &trees, gap);
         }
         let a = iteration % 2;
         let target = sample(space, start, goal, cfg, rng);
@@ -390,7 +413,7 @@ pub fn shortcut_path(
         path.windows(2).map(|w| space.motion(&w[0], &w[1]).unwrap_or(0.0)).collect();
     let mut accepted = 0;
     for attempt in 0..attempts {
-        if path.len() < 3 || (attempt % 8 == 0 && Instant::now() > deadline) {
+        if path.len() < 3 || space.spent() || (attempt % 8 == 0 && Instant::now() > deadline) {
             break;
         }
         let i = rng.random_range(0..path.len() - 2);

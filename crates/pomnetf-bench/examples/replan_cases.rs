@@ -3,13 +3,16 @@
 //! retraining and without touching the stored results.
 //!
 //! `cargo run --release -p pomnetf-bench --example replan_cases -- <run dir> <scene name or
-//! file> <method> [<FieldPlannerConfig TOML>]`; `REPLAN_CASES=3,8` plans only those cases,
+//! file> <method> [<FieldPlannerConfig TOML>]` (a sampling baseline, `rrt-connect` or `jist`,
+//! plans with its default settings and the profiles' seed, as the table, or with its own
+//! config TOML in place of the planner config); `REPLAN_CASES=3,8` plans only those cases,
 //! `REPLAN_TIME_LIMIT=20` gives each plan 20 s instead of the profiles' 5 s.
 //! Prints one line per case (solved, time, OManip's counts) and the totals.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use pomnetf_bench::profile::Method;
 use pomnetf_bench::reproduce::CaseFile;
 use pomnetf_field::eval::FieldEvaluator;
 use pomnetf_geometry::placement::{RestConfig, Rests};
@@ -22,13 +25,17 @@ use pomnetf_plan::{FieldPlanner, FieldPlannerConfig, Limits, Planner, Problem};
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
+fn is_baseline(method: &str) -> bool {
+    Method::parse(method).is_some_and(|m| m.variant().is_none())
+}
+
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     anyhow::ensure!(args.len() >= 3, "usage: replan_cases <run dir> <scene> <method> [config]");
     let dir = PathBuf::from(&args[0]);
     let scene = Scene::resolve(&args[1])?;
     let method = &args[2];
-    let cfg: FieldPlannerConfig = match args.get(3) {
+    let cfg: FieldPlannerConfig = match args.get(3).filter(|_| !is_baseline(&args[2])) {
         Some(p) => toml::from_str(&std::fs::read_to_string(p).with_context(|| p.clone())?)
             .with_context(|| format!("{p}: not a planner config"))?,
         None => FieldPlannerConfig::default(),
@@ -51,13 +58,38 @@ fn main() -> anyhow::Result<()> {
         .iter()
         .map(|o| sample_grasps_seeded(o, &Gripper::panda(), &GraspConfig::default(), 0))
         .collect();
+    // A sampling baseline plans with its default settings and the profiles' seed (1), as the
+    // table does; a field method with the planner config given.
+    let baseline = Method::parse(method).filter(|m| m.variant().is_none());
     let field_dir: PathBuf = dir.join("fields").join(format!("{}-{method}", scene.name));
-    let evaluator = FieldEvaluator::load(Path::new(&field_dir))?;
-    let fields =
-        objects.iter().map(|o| evaluator.bind(o.cloud())).collect::<Result<Vec<_>, _>>()?;
-    let mut planners = Vec::with_capacity(fields.len());
-    for f in &fields {
-        planners.push(FieldPlanner::new(method, f, cfg.clone())?);
+    let evaluator = match baseline {
+        Some(_) => None,
+        None => Some(FieldEvaluator::load(Path::new(&field_dir))?),
+    };
+    let fields = match &evaluator {
+        Some(e) => objects.iter().map(|o| e.bind(o.cloud())).collect::<Result<Vec<_>, _>>()?,
+        None => Vec::new(),
+    };
+    let mut planners: Vec<Box<dyn Planner + '_>> = Vec::with_capacity(objects.len());
+    for field in fields.iter().map(Some).chain(std::iter::repeat(None)).take(objects.len()) {
+        planners.push(match baseline {
+            // A baseline's own config TOML instead of the defaults, when given.
+            Some(Method::RrtConnect) if args.len() > 3 => {
+                let c: pomnetf_baselines::RrtConnectConfig =
+                    toml::from_str(&std::fs::read_to_string(&args[3])?)?;
+                Box::new(pomnetf_baselines::RrtConnect::new(c)?)
+            }
+            Some(Method::Jist) if args.len() > 3 => {
+                let c: pomnetf_baselines::JistConfig =
+                    toml::from_str(&std::fs::read_to_string(&args[3])?)?;
+                Box::new(pomnetf_baselines::Jist::new(c)?)
+            }
+            Some(m) => pomnetf_bench::baselines::planner(m, 1)?,
+            None => {
+                let field = field.expect("a field method has one field per object");
+                Box::new(FieldPlanner::new(method, field, cfg.clone())?)
+            }
+        });
     }
     let only: Option<Vec<usize>> = std::env::var("REPLAN_CASES")
         .ok()
@@ -97,7 +129,7 @@ fn main() -> anyhow::Result<()> {
         };
         println!(
             "case {i:2} {:20} solved {:5} {t:6.3} s {failure:14} grasps {:4} decouples {:3} \
-             splits {:2} depth {} transits {}/{}",
+             splits {:2} depth {} transits {}/{} path {:.3} s omanip {:.3} s queries {}",
             objects[q.object].name,
             outcome.is_solved(),
             o.grasps_tried,
@@ -106,6 +138,9 @@ fn main() -> anyhow::Result<()> {
             o.max_depth,
             o.found_transits,
             o.searched_transits,
+            stats.timings.flow_s,
+            stats.timings.omanip_s,
+            stats.clearance_queries,
         );
     }
     println!("solved {solved}/{n}, planning time {total_s:.2} s in all");

@@ -30,5 +30,6 @@ pub use rmp::{Fallback, RmpConfig, RmpReport, RmpStats, RmpStatus, poses_at, smo
 pub use transit::TransitConfig;
 pub use validate::{
     ArmFailure, ContactRecord, ObjectPathFailure, ObjectPathStats, PlanFailure,
-    PlanValidationConfig, PlanValidationStats, ValidationConfig, check_object_path, check_plan,
+    PlanValidationConfig, PlanValidationStats, ValidationConfig, check_object_path,
+    check_object_path_counted, check_plan,
 };

@@ -183,6 +183,10 @@ pub struct PlanStats {
     pub object_rotation: Real,
     /// Number of grasp changes.
     pub regrasps: usize,
+    /// Clearance queries (signed distances of the object) of the planner's own object path
+    /// search and shortcuts, over the call (the sampling baselines count them against
+    /// [`Budget::ClearanceQueries`]; 0 for a planner that does not count them).
+    pub clearance_queries: usize,
 }
 
 /// Wall-clock seconds by stage of a planner call.
@@ -349,6 +353,9 @@ pub enum Budget {
     Replans,
     /// Iterations of a planner's own search trees, over the call.
     TreeIterations,
+    /// Clearance queries (signed distances of the object) of a planner's own object path
+    /// search and shortcuts, over the call.
+    ClearanceQueries,
 }
 
 impl Default for Limits {

@@ -139,6 +139,23 @@ pub fn check_object_path(
     metric: &PoseMetric,
     cfg: &ValidationConfig,
 ) -> Result<ObjectPathStats, ObjectPathFailure> {
+    let mut computed = 0;
+    check_object_path_counted(scene, object, poses, start, goal, metric, cfg, &mut computed)
+}
+
+/// [`check_object_path`], adding to `queries` the clearance queries (signed distances) it made,
+/// whether the path passes or not: the work a planner's path search spends on it.
+#[allow(clippy::too_many_arguments, reason = "check_object_path's inputs and the counter")]
+pub fn check_object_path_counted(
+    scene: &Scene,
+    object: &Object,
+    poses: &[Pose],
+    start: &Pose,
+    goal: &Pose,
+    metric: &PoseMetric,
+    cfg: &ValidationConfig,
+    queries: &mut usize,
+) -> Result<ObjectPathStats, ObjectPathFailure> {
     let (Some(first), Some(last)) = (poses.first(), poses.last()) else {
         return Err(ObjectPathFailure::Empty);
     };
@@ -173,6 +190,7 @@ pub fn check_object_path(
             }
         }
         computed += 1;
+        *queries += 1;
         let clearance = signed_distance(scene, object, &pose.to_isometry());
         min_clearance = min_clearance.min(clearance);
         if clearance <= cfg.min_clearance {
