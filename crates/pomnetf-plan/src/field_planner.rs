@@ -1,5 +1,7 @@
 //! The field planner: the object path by the flow of Eq. 13 on a [`TimeField`], then OManip
-//! (Alg. 1) for the arm, then (when on) smoothing of each segment, then [`check_plan`].
+//! (Alg. 1) for the arm (with the flow's orientations shortened first when
+//! [`FieldPlannerConfig::unwind`] is on, [`unwind_rotations`]), then (when on) smoothing of
+//! each segment, then [`check_plan`].
 //!
 //! - [`FieldPlanner`]: implements [`Planner`] for any `F: TimeField`; the name says which field
 //!   it is (`pom-netf`, `ntfields`, `p-ntfields` for the trained variants).
@@ -7,7 +9,8 @@
 //! Decouple's halves are re-planned with the same flow; a plan is reported solved only when
 //! [`check_plan`] passes (a smoothed segment it rejects goes back to its IK waypoints and the
 //! plan is checked again). Each stage is timed with `std::time::Instant` into [`Timings`](crate::Timings):
-//! the flows (top level and halves) in `flow_s`, the rest of OManip in `omanip_s`.
+//! the flows (top level and halves, with their rotation shortcuts) in `flow_s`, the rest of
+//! OManip in `omanip_s`.
 
 use std::time::{Duration, Instant};
 
@@ -21,6 +24,7 @@ use crate::omanip::{OManipConfig, OManipOutcome, omanip};
 use crate::plan::{FailureReason, FlowStats, PlanOutcome, PlanStats, Planner, Problem};
 use crate::rest::{lifted_ends, splice};
 use crate::rmp::RmpConfig;
+use crate::unwind::unwind_rotations;
 use crate::validate::PlanValidationConfig;
 
 /// A planner following a time field's gradient flow, then OManip.
@@ -45,6 +49,12 @@ pub struct FieldPlannerConfig {
     pub smoothing: bool,
     /// The smoother. Default: `RmpConfig::default()`.
     pub rmp: RmpConfig,
+    /// Rotation shortcuts of every flow path before OManip ([`unwind_rotations`]); false keeps
+    /// the flow's orientations. Default: false (no measured gain yet: see the module docs of
+    /// [`crate::unwind`]).
+    pub unwind: bool,
+    /// Bisection levels of those shortcuts (0: the whole path only). Default: 4.
+    pub unwind_depth: usize,
 }
 
 impl Default for FieldPlannerConfig {
@@ -55,6 +65,8 @@ impl Default for FieldPlannerConfig {
             validation: PlanValidationConfig::default(),
             smoothing: true,
             rmp: RmpConfig::default(),
+            unwind: false,
+            unwind_depth: 4,
         }
     }
 }
@@ -137,17 +149,35 @@ impl<F: TimeField> Planner for FieldPlanner<F> {
         // The halves' flows are timed inside OManip's time and moved to flow_s.
         let omanip_started = Instant::now();
         let mut half_flows = Duration::ZERO;
+        let unwind = |poses: &mut Vec<Pose>| {
+            if self.cfg.unwind {
+                unwind_rotations(
+                    problem,
+                    poses,
+                    &self.cfg.validation.object,
+                    self.cfg.unwind_depth,
+                );
+            }
+        };
         let mut replan = |a: &Pose, b: &Pose| {
             let t = Instant::now();
             let half = object_path_within(&self.field, a, b, &self.cfg.flow, workspace);
+            let mut poses = half.met().then_some(half.poses);
+            if let Some(p) = poses.as_mut() {
+                unwind(p);
+            }
             half_flows += t.elapsed();
-            half.met().then_some(half.poses)
+            poses
         };
-        let poses = splice(start, lifted_start.is_some(), path.poses, goal, lifted_goal.is_some());
+        let mut mid = path.poses;
+        let unwind_started = Instant::now();
+        unwind(&mut mid);
+        let top_unwind = unwind_started.elapsed();
+        let poses = splice(start, lifted_start.is_some(), mid, goal, lifted_goal.is_some());
         let outcome = omanip(problem, &poses, &mut replan, &self.cfg.omanip, deadline)?;
         let omanip_time = omanip_started.elapsed();
-        stats.timings.flow_s = (top_flow + half_flows).as_secs_f64();
-        stats.timings.omanip_s = omanip_time.saturating_sub(half_flows).as_secs_f64();
+        stats.timings.flow_s = (top_flow + top_unwind + half_flows).as_secs_f64();
+        stats.timings.omanip_s = omanip_time.saturating_sub(half_flows + top_unwind).as_secs_f64();
         let solution = match outcome {
             OManipOutcome::Solved(s) => s,
             OManipOutcome::Failed(f) => {

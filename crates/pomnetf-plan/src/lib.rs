@@ -11,6 +11,7 @@ pub mod plan;
 pub mod rest;
 pub mod rmp;
 pub mod transit;
+pub mod unwind;
 pub mod validate;
 
 pub use error::{End, Error, PoseErrorKind, Result};
@@ -28,6 +29,7 @@ pub use plan::{
 pub use rest::{lift_off, lifted_ends, splice, via_lifts};
 pub use rmp::{Fallback, RmpConfig, RmpReport, RmpStats, RmpStatus, poses_at, smooth_segment};
 pub use transit::TransitConfig;
+pub use unwind::unwind_rotations;
 pub use validate::{
     ArmFailure, ContactRecord, ObjectPathFailure, ObjectPathStats, PlanFailure,
     PlanValidationConfig, PlanValidationStats, ValidationConfig, check_object_path,

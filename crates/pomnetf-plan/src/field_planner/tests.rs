@@ -128,6 +128,30 @@ fn a_detour_field_is_followed() {
     assert!(p.stats.object_translation > 2.0 * 0.25, "two legs of 0.27 m, not 0.36 m straight");
 }
 
+#[test]
+fn with_unwind_on_a_field_that_spins_the_object_turns_it_the_short_way() {
+    let f = fixture();
+    // Above the table in front of the block, the via pose rolled by 1.2 rad: the flow rolls the
+    // box there and back (2.4 rad) on the way to a goal turned 0.5 rad about z.
+    let start = Pose::new(0.3, 0.18, 0.2, 0.0, 0.0, 0.0);
+    let goal = Pose::new(0.3, -0.18, 0.2, 0.0, 0.0, 0.5);
+    let via = Pose::new(0.3, 0.0, 0.25, 1.2, 0.0, 0.25);
+    let spun = plan(&f, ViaField { via }, FieldPlannerConfig::default(), start, goal);
+    let cfg = FieldPlannerConfig { unwind: true, ..FieldPlannerConfig::default() };
+    let outcome = plan(&f, ViaField { via }, cfg, start, goal);
+    // Solved, and validated densely and by the oracle in `plan`.
+    let p = outcome.plan().unwrap_or_else(|| panic!("not solved: {outcome:#?}"));
+    let rotation = p.stats.object_rotation;
+    assert!(rotation < 0.5 + 0.05, "the short way is 0.5 rad: {rotation}");
+    // Without the unwind the plan follows the flow's roll there and back.
+    let s = spun.plan().unwrap_or_else(|| panic!("not solved: {spun:#?}"));
+    assert!(s.stats.object_rotation > 2.0, "{}", s.stats.object_rotation);
+    // The unwound path keeps the flow's positions: it passes over the via pose's position.
+    let closest =
+        p.object_path.iter().map(|q| q.translation_distance(&via)).fold(Real::INFINITY, Real::min);
+    assert!(closest < 0.02, "{closest}");
+}
+
 /// The sugar box resting on the table (support 0) on the face whose outward normal is
 /// closest to `down` (object frame), its origin at `xy` (table frame), turned by `yaw`.
 fn on_table(f: &Fixture, down: Vector3<Real>, xy: [Real; 2], yaw: Real) -> Pose {
