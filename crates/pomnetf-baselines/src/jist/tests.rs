@@ -82,7 +82,7 @@ fn the_tree_takes_the_cube_from_bay_to_bay_through_omanip() {
 }
 
 #[test]
-fn a_spent_tree_budget_is_a_work_budget_failure() {
+fn a_spent_tree_or_query_budget_is_a_work_budget_failure() {
     let scene = Scene::builtin("u_tunnel").unwrap();
     let object = Object::builtin("077_rubiks_cube").unwrap();
     let robot = Robot::panda();
@@ -90,38 +90,41 @@ fn a_spent_tree_budget_is_a_work_budget_failure() {
     let start = Pose::new(0.634583, -0.20201, 0.066367, -2.808462, 0.594914, 1.639722);
     let goal = Pose::new(0.63, 0.253813, 0.761319, -0.482145, 0.174163, -1.12463);
     let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal).unwrap();
-    let cfg = JistConfig { max_total_iterations: 5, ..JistConfig::default() };
-    let outcome = Jist::new(cfg).unwrap().plan(&problem).unwrap();
-    let PlanOutcome::Failed(f) = outcome else { panic!("5 extensions cannot travel the U") };
-    assert_eq!(
-        f.reason,
-        FailureReason::WorkBudget { budget: Budget::TreeIterations, limit: 5 },
-        "{:?}",
-        f.stats
-    );
-}
-
-#[test]
-fn a_spent_query_budget_is_a_work_budget_failure_for_both_trees() {
-    let scene = Scene::builtin("u_tunnel").unwrap();
-    let object = Object::builtin("077_rubiks_cube").unwrap();
-    let robot = Robot::panda();
-    let grasps = sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), 0);
-    let start = Pose::new(0.634583, -0.20201, 0.066367, -2.808462, 0.594914, 1.639722);
-    let goal = Pose::new(0.63, 0.253813, 0.761319, -0.482145, 0.174163, -1.12463);
-    let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal).unwrap();
-    let want = FailureReason::WorkBudget { budget: Budget::ClearanceQueries, limit: 300 };
-    let jist = JistConfig { max_clearance_queries: 300, ..JistConfig::default() };
-    let rrt = crate::RrtConnectConfig { max_clearance_queries: 300, ..Default::default() };
-    let planners: [Box<dyn Planner>; 2] =
-        [Box::new(Jist::new(jist).unwrap()), Box::new(crate::RrtConnect::new(rrt).unwrap())];
-    for planner in planners {
+    let tree = FailureReason::WorkBudget { budget: Budget::TreeIterations, limit: 5 };
+    let queries = FailureReason::WorkBudget { budget: Budget::ClearanceQueries, limit: 300 };
+    let planners: [(Box<dyn Planner>, FailureReason); 3] = [
+        (
+            Box::new(
+                Jist::new(JistConfig { max_total_iterations: 5, ..Default::default() }).unwrap(),
+            ),
+            tree,
+        ),
+        (
+            Box::new(
+                Jist::new(JistConfig { max_clearance_queries: 300, ..Default::default() }).unwrap(),
+            ),
+            queries.clone(),
+        ),
+        (
+            Box::new(
+                crate::RrtConnect::new(crate::RrtConnectConfig {
+                    max_clearance_queries: 300,
+                    ..Default::default()
+                })
+                .unwrap(),
+            ),
+            queries.clone(),
+        ),
+    ];
+    for (planner, want) in planners {
         let outcome = planner.plan(&problem).unwrap();
-        let PlanOutcome::Failed(f) = outcome else { panic!("300 queries cannot travel the U") };
+        let PlanOutcome::Failed(f) = outcome else { panic!("the budget cannot travel the U") };
         assert_eq!(f.reason, want, "{}: {:?}", planner.name(), f.stats);
-        // The count stops where the budget does (a motion check in flight may finish it).
-        let queries = f.stats.clearance_queries;
-        assert!((300..300 + 1000).contains(&queries), "{}: {queries}", planner.name());
+        if want == queries {
+            // The count stops where the budget does (a motion check in flight may finish it).
+            let made = f.stats.clearance_queries;
+            assert!((300..300 + 1000).contains(&made), "{}: {made}", planner.name());
+        }
     }
 }
 
