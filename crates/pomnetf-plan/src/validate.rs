@@ -606,9 +606,10 @@ pub fn check_transit(
         return Err(arm_failure(robot, scene, &f));
     }
     let mut resting = RestingObject::new(robot, scene, object, rest, cfg);
-    // The open hand passes within millimetres of the object it lets go of and takes again:
-    // that pass is checked at a finer resolution than the arm's (a graze of a finger between
-    // two configurations 0.005 rad apart was found by a denser check).
+    // The open hand passes within millimetres of the object it lets go of and takes again,
+    // and of the support under it: that pass is checked at a finer resolution than the arm's,
+    // the hand against the scene too (a graze of a finger between two configurations 0.005
+    // rad apart was found by a denser check, and of the hand on the block an object rested on).
     let fine = cfg.resolution / RESTING_REFINE;
     let failed = checked_configurations(path, fine, |index, s, q| match resting.contact(q) {
         Some(contact) => ControlFlow::Break((index, s, contact)),
@@ -624,7 +625,7 @@ pub fn check_transit(
 }
 
 /// How much finer than the arm's resolution [`check_transit`] checks the links against the
-/// resting object.
+/// resting object and the hand against the scene.
 const RESTING_REFINE: Real = 4.0;
 
 /// A quick rejection before [`check_transit`]: every `stride`-th of the configurations
@@ -701,6 +702,8 @@ fn checked_configurations<B>(
 /// the one with its fingers at the transit's opening).
 struct RestingObject<'a> {
     robot: &'a Robot,
+    scene: &'a Scene,
+    tool_body: pomnetf_kinematics::ToolBody,
     world_from_base: Isometry3<Real>,
     object: &'a Object,
     world_from_obj: Isometry3<Real>,
@@ -718,6 +721,8 @@ impl<'a> RestingObject<'a> {
     ) -> RestingObject<'a> {
         RestingObject {
             robot,
+            scene,
+            tool_body: pomnetf_kinematics::ToolBody::new(robot),
             world_from_base: scene.world_from_base,
             object,
             world_from_obj: rest.to_isometry(),
@@ -726,18 +731,25 @@ impl<'a> RestingObject<'a> {
         }
     }
 
-    /// The first contact at `q`, if any.
+    /// The first contact at `q`, if any: of a link with the resting object, then of the
+    /// hand's rigid body (reported as the tool frame's link) with the scene.
     fn contact(&mut self, q: &[Real]) -> Option<Contact> {
         pomnetf_kinematics::fk_into(self.robot, q, &mut self.frames);
-        pomnetf_kinematics::collision::object_contact(
+        let with_object = pomnetf_kinematics::collision::object_contact(
             self.robot,
             &self.world_from_base,
             &self.frames,
             self.object,
             &self.world_from_obj,
             self.margin,
-        )
-        .map(|link| Contact::AttachedLink { link })
+        );
+        if let Some(link) = with_object {
+            return Some(Contact::AttachedLink { link });
+        }
+        let tool = self.robot.tool();
+        self.tool_body
+            .hits_scene(self.scene, &self.frames[tool], self.margin)
+            .map(|obstacle| Contact::LinkObstacle { link: tool, obstacle })
     }
 }
 
