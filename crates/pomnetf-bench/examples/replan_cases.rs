@@ -129,12 +129,16 @@ fn main() -> anyhow::Result<()> {
         };
         println!(
             "case {i:2} {:20} solved {:5} {t:6.3} s {failure:14} grasps {:4} decouples {:3} \
-             splits {:2} depth {} transits {}/{} path {:.3} s omanip {:.3} s queries {}",
+             splits {:2} regrasp {:2} screens {:5} carries {}/{} depth {} transits {}/{} path {:.3} s omanip {:.3} s queries {}",
             objects[q.object].name,
             outcome.is_solved(),
             o.grasps_tried,
             o.decouples,
             o.path_splits,
+            o.regrasp_splits,
+            o.rest_screens,
+            o.carries,
+            o.carries_tried,
             o.max_depth,
             o.found_transits,
             o.searched_transits,

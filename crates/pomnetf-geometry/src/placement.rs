@@ -7,6 +7,8 @@
 //! - [`Rests::sample`] / [`Rests::sample_where`]: seeded random collision-free rests.
 //! - [`Rests::nearest`]: the rest nearest to a pose in the air (a regrasp put down).
 //! - [`Rests::pose_on`]: the pose resting on a face, on a support, at a position and a yaw.
+//! - [`Rests::rests_over`]: the rests under a point, each large face down at a few yaws
+//!   (regrasp candidates).
 //!
 //! # The rule
 //!
@@ -507,18 +509,8 @@ impl Rests {
     /// collides, leaves the workspace or is not stable.
     pub fn nearest(&self, scene: &Scene, object: &Object, pose: &Pose) -> Option<Placement> {
         let world_from_obj = pose.to_isometry();
-        let origin = world_from_obj.translation.vector;
-        let mut best: Option<(usize, Vector3<Real>)> = None;
-        for (i, s) in scene.supports.iter().enumerate() {
-            let local = s.world_from_support.inverse_transform_point(&Point3::from(origin));
-            let inside = local.x.abs() <= s.size[0] / 2.0
-                && local.y.abs() <= s.size[1] / 2.0
-                && local.z > 0.0;
-            if inside && best.is_none_or(|(_, b)| local.z < b.z) {
-                best = Some((i, local.coords));
-            }
-        }
-        let (support, local) = best?;
+        let (support, local) =
+            support_under(scene, &Point3::from(world_from_obj.translation.vector))?;
         let world_from_support = scene.supports[support].world_from_support;
         let support_from_obj_rotation =
             world_from_support.rotation.inverse() * world_from_obj.rotation;
@@ -540,6 +532,35 @@ impl Rests {
             }
         };
         self.accept(scene, object, &candidate)
+    }
+
+    /// The stable rests with the object's origin over `position`, on the support under it (as
+    /// [`Rests::nearest`] finds it): each of the first `max_faces` resting faces (largest
+    /// first) down at each of `yaws` (radians about the support's normal, from the face's own
+    /// frame), face by face; those that collide, leave the workspace or are not stable left
+    /// out. Empty for a round object (its rests are every orientation: [`Rests::nearest`]
+    /// keeps one) and where no support lies under `position`.
+    pub fn rests_over(
+        &self,
+        scene: &Scene,
+        object: &Object,
+        position: &Point3<Real>,
+        max_faces: usize,
+        yaws: &[Real],
+    ) -> Vec<Placement> {
+        if self.round.is_some() {
+            return Vec::new();
+        }
+        let Some((support, local)) = support_under(scene, position) else { return Vec::new() };
+        let xy = [local.x, local.y];
+        let mut res = Vec::new();
+        for face in 0..self.faces.len().min(max_faces) {
+            for &yaw in yaws {
+                let pose = self.pose_on(scene, support, face, xy, yaw);
+                res.extend(self.accept(scene, object, &pose));
+            }
+        }
+        res
     }
 
     /// The placement of `pose` when it passes [`Rests::rest_of`], has positive clearance and its
@@ -973,6 +994,21 @@ fn check_config(cfg: &RestConfig) -> Result<()> {
         return bad("curve_segments", cfg.curve_segments.to_string(), "must be at least 8");
     }
     Ok(())
+}
+
+/// The support under `point`: the nearest support plane below it whose rectangle holds its
+/// projection, and the point in that support's frame.
+fn support_under(scene: &Scene, point: &Point3<Real>) -> Option<(usize, Vector3<Real>)> {
+    let mut best: Option<(usize, Vector3<Real>)> = None;
+    for (i, s) in scene.supports.iter().enumerate() {
+        let local = s.world_from_support.inverse_transform_point(point);
+        let inside =
+            local.x.abs() <= s.size[0] / 2.0 && local.y.abs() <= s.size[1] / 2.0 && local.z > 0.0;
+        if inside && best.is_none_or(|(_, b)| local.z < b.z) {
+            best = Some((i, local.coords));
+        }
+    }
+    best
 }
 
 #[cfg(test)]

@@ -6,7 +6,8 @@
 //! - [`FieldPlanner`]: implements [`Planner`] for any `F: TimeField`; the name says which field
 //!   it is (`pom-netf`, `ntfields`, `p-ntfields` for the trained variants).
 //!
-//! Decouple's halves are re-planned with the same flow; a plan is reported solved only when
+//! Decouple's halves are re-planned with the same flow, and a flow that stops short of the goal
+//! is decoupled as a path that fails the object check ([`FieldPlannerConfig::decouple_unmet`]); a plan is reported solved only when
 //! [`check_plan`] passes (a smoothed segment it rejects goes back to its IK waypoints and the
 //! plan is checked again). Each stage is timed with `std::time::Instant` into [`Timings`](crate::Timings):
 //! the flows (top level and halves, with their rotation shortcuts) in `flow_s`, the rest of
@@ -55,6 +56,11 @@ pub struct FieldPlannerConfig {
     pub unwind: bool,
     /// Bisection levels of those shortcuts (0: the whole path only). Default: 4.
     pub unwind_depth: usize,
+    /// When the flow from the start stops short of the goal (a local minimum of the learned
+    /// field), whether OManip still decouples the problem, each half from the flow again
+    /// (an extension where the paper is silent: it counts such a flow as a failure); a plan
+    /// found that way fails as the flow did when OManip finds none. Default: true.
+    pub decouple_unmet: bool,
 }
 
 impl Default for FieldPlannerConfig {
@@ -67,6 +73,7 @@ impl Default for FieldPlannerConfig {
             rmp: RmpConfig::default(),
             unwind: false,
             unwind_depth: 4,
+            decouple_unmet: true,
         }
     }
 }
@@ -142,9 +149,14 @@ impl<F: TimeField> Planner for FieldPlanner<F> {
             poses: path.poses.len(),
             gap: path.gap,
         });
-        if !path.met() {
+        // A flow that does not reach the goal leaves OManip the straight path between the
+        // ends: it fails the object check, and decouple splits the problem at rests, each half
+        // from the flow again (see the module doc).
+        let flow_failure =
+            (!path.met()).then_some(FailureReason::ObjectPath { stop: path.stop, gap: path.gap });
+        if let Some(failure) = flow_failure.clone().filter(|_| !self.cfg.decouple_unmet) {
             stats.timings.flow_s = top_flow.as_secs_f64();
-            return fail(FailureReason::ObjectPath { stop: path.stop, gap: path.gap }, stats);
+            return fail(failure, stats);
         }
         // The halves' flows are timed inside OManip's time and moved to flow_s.
         let omanip_started = Instant::now();
@@ -169,7 +181,10 @@ impl<F: TimeField> Planner for FieldPlanner<F> {
             half_flows += t.elapsed();
             poses
         };
-        let mut mid = path.poses;
+        let mut mid = match flow_failure {
+            None => path.poses,
+            Some(_) => vec![lifted_start.unwrap_or(*start), lifted_goal.unwrap_or(*goal)],
+        };
         let unwind_started = Instant::now();
         unwind(&mut mid);
         let top_unwind = unwind_started.elapsed();
@@ -182,7 +197,7 @@ impl<F: TimeField> Planner for FieldPlanner<F> {
             OManipOutcome::Solved(s) => s,
             OManipOutcome::Failed(f) => {
                 stats.omanip = f.stats;
-                return fail(f.reason, stats);
+                return fail(flow_failure.unwrap_or(f.reason), stats);
             }
         };
         stats.omanip = solution.stats;

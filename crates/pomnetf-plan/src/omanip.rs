@@ -39,6 +39,28 @@
 //! arm has the most room to let go and take it again; each split solves both halves
 //! recursively as above. Rests within 5 mm and 0.05 rad of an end or of an earlier candidate
 //! are not tried again.
+//!
+//! After all of these, decouple tries the rests the grasps choose
+//! ([`OManipConfig::regrasp_rests`], an extension where the paper is silent, as in classical
+//! grasp-placement regrasp planning): the grasps that hold the object at the sub-problem's start
+//! and at its goal are screened ([`OManipConfig::max_rest_screens`]: the hand clear of the
+//! obstacles and within reach, one IK descent from home to a collision-free arm), then the
+//! stable rests over the ends, the midpoint and the waypoints of most clearance (the ends'
+//! orientations and the ones that turn a pair of those grasps halfway to approaching from
+//! above, each put down on its nearest rest, and every large resting face at a few yaws); the
+//! rests where some start grasp and some goal grasp both hold the object come first, those
+//! with the most such grasps first. A set-down where no grasp holds the object at both of its
+//! ends needs more regrasps than one.
+//!
+//! A half of a decouple on whose object path no grasp gives a motion, or for which the path
+//! function gives none, is tried as a carry in joint space ([`OManipConfig::joint_carry`], an
+//! extension): for each grasp that holds the object at both of its ends, the straight lift off
+//! the first rest (trajectory IK), a straight line in joint space to the configuration above
+//! the second rest, the straight lowering onto it (trajectory IK from the rest up, reversed),
+//! the object's poses along the line where the hand takes it (forward kinematics), the whole
+//! checked like every grasp's motion (the arm and the held object, then the object path). A
+//! regrasp's short moves are what a joint-space motion serves best; the top-level path is
+//! always the path function's.
 
 //! # Choices where the paper is silent
 //!
@@ -95,7 +117,7 @@ use std::collections::{HashMap, HashSet};
 use std::rc::Rc;
 use std::time::Instant;
 
-use pomnetf_geometry::math::{Isometry3, Vector3};
+use pomnetf_geometry::math::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use pomnetf_geometry::{Pose, PoseMetric, Real};
 use pomnetf_kinematics::collision::{CollisionWorkspace, check_q};
 use pomnetf_kinematics::ik::{self, IkWorkspace, TrajectoryFailureKind, TrajectoryOutcome};
@@ -125,7 +147,8 @@ pub struct OManipConfig {
     pub max_depth: usize,
     /// Intermediate poses tried per decouple, in the order of [`decouple_candidates`]: 1 is
     /// Alg. 1's single in-place rotation at the start; more add the other in-place rotations at
-    /// the start and then at the goal, tried when the earlier ones give no motion. Default: 4.
+    /// the start and then at the goal, tried when the earlier ones give no motion; 0: none
+    /// (decouple sets the object down only where the other settings say). Default: 4.
     pub decouple_candidates: usize,
     /// Whether decouple first sets the object down near the path itself: on the stable rest
     /// nearest to the waypoint where the grasp that carried the object farthest along the path
@@ -143,6 +166,43 @@ pub struct OManipConfig {
     /// go and take it again), at least a fifth of the path apart, each half solved
     /// recursively. 0: none. Default: 3.
     pub clearance_splits: usize,
+    /// Set-downs chosen by the grasps, tried at each decouple after the others (an extension
+    /// where the paper is silent, see the module doc): of the stable rests over the sub-problem's ends,
+    /// its midpoint and its waypoints of most clearance (each of the first
+    /// [`OManipConfig::regrasp_faces`] resting faces at [`OManipConfig::regrasp_yaws`] yaws),
+    /// the ones where some grasp that holds the object at the start and some grasp that holds
+    /// it at the goal also hold it (the hand clear of the obstacles, an IK solution with the
+    /// arm collision-free), up to this many, those with the most such grasps first. 0: none.
+    /// Default: 6.
+    pub regrasp_rests: usize,
+    /// Resting faces (largest first) of the rests [`OManipConfig::regrasp_rests`] screens.
+    /// Default: 6.
+    pub regrasp_faces: usize,
+    /// Yaws (evenly spaced about the support's normal) of the rests
+    /// [`OManipConfig::regrasp_rests`] screens on each face. Default: 4.
+    pub regrasp_yaws: usize,
+    /// Whether a sub-problem of decouple (one that starts or ends at a regrasp rest) on
+    /// whose object path no grasp gives a motion is tried as a carry in joint space, an
+    /// extension where the paper is silent (see the module doc): for each grasp that holds
+    /// the object at both of its ends ([`OManipConfig::regrasp_rests`]' screen), the straight
+    /// lift off the start's rest, a straight line in joint space to the configuration above the
+    /// goal's rest, the straight lowering onto it, the object where the hand takes it. Default:
+    /// true.
+    pub joint_carry: bool,
+    /// Grasps tried per sub-problem by [`OManipConfig::joint_carry`], in score order (the held
+    /// one first). Default: 8.
+    pub carry_grasps: usize,
+    /// The farthest apart the ends of a sub-problem may be for [`OManipConfig::joint_carry`],
+    /// m: a carry turns the object over near where it rests (a regrasp's own move); every
+    /// longer way the object travels is the path function's. Default: 0.1.
+    pub carry_max_translation: Real,
+    /// Largest change of any joint between the waypoints of a carry's line in joint space, rad
+    /// or m (the object's waypoints follow from them). Default: 0.05.
+    pub carry_step: Real,
+    /// Work bound of [`OManipConfig::regrasp_rests`]: grasp screens over the call
+    /// ([`OManipStats::rest_screens`]); once spent, decouple goes on with the other set-downs
+    /// only. Default: 20 000 (about a second on a 2-core laptop).
+    pub max_rest_screens: usize,
     /// How far the object is lifted off a stable rest (and lowered onto one) along the
     /// support's normal before the path function takes over, m (see [`crate::rest`]); 0 lets
     /// the path function start at the rest itself. Default: 0.06 (of 0, 0.03, 0.06 and 0.09,
@@ -231,6 +291,14 @@ impl Default for OManipConfig {
             split_on_path: true,
             split_backoff: 3,
             clearance_splits: 3,
+            regrasp_rests: 6,
+            regrasp_faces: 6,
+            regrasp_yaws: 4,
+            max_rest_screens: 30_000,
+            joint_carry: true,
+            carry_grasps: 8,
+            carry_max_translation: 0.1,
+            carry_step: 0.05,
             lift_height: 0.06,
             waypoint_translation: 0.01,
             waypoint_rotation: 0.05,
@@ -257,6 +325,7 @@ impl OManipConfig {
             ("omanip.waypoint_rotation", self.waypoint_rotation),
             ("omanip.max_joint_step", self.max_joint_step),
             ("omanip.transit_step", self.transit_step),
+            ("omanip.carry_step", self.carry_step),
             ("omanip.transit.extend_step", self.transit.extend_step),
             ("omanip.transit.search_resolution", self.transit.search_resolution),
             ("omanip.path_check.resolution", self.path_check.resolution),
@@ -270,18 +339,18 @@ impl OManipConfig {
                 });
             }
         }
+        if !(self.carry_max_translation.is_finite() && self.carry_max_translation >= 0.0) {
+            return Err(Error::InvalidValue {
+                what: "omanip.carry_max_translation".into(),
+                value: self.carry_max_translation,
+                reason: "must be finite and at least 0",
+            });
+        }
         if !(self.lift_height.is_finite() && self.lift_height >= 0.0) {
             return Err(Error::InvalidValue {
                 what: "omanip.lift_height".into(),
                 value: self.lift_height,
                 reason: "must be finite and at least 0",
-            });
-        }
-        if self.decouple_candidates == 0 {
-            return Err(Error::InvalidValue {
-                what: "omanip.decouple_candidates".into(),
-                value: 0.0,
-                reason: "must be at least 1",
             });
         }
         for (what, value) in [
@@ -420,6 +489,9 @@ pub fn omanip(
         rests: crate::rest::problem_rests(problem),
         holding: HashMap::new(),
         open_hands: HashMap::new(),
+        holds: HashMap::new(),
+        failed_carries: HashSet::new(),
+        regrasp_rests: HashMap::new(),
     };
     // Iterative deepening: the plans with the fewest decouple levels are found first (a cheap
     // in-place rotation before a deep chain of path splits), and the paths on which no grasp
@@ -519,6 +591,13 @@ struct Ctx<'c, 'a> {
     holding: HashMap<usize, Rc<Robot>>,
     /// The robot with its hand open to a transit's opening, by the opening's bits.
     open_hands: HashMap<u64, Rc<Robot>>,
+    /// Whether a grasp holds the object at a pose ([`Ctx::holds_at`]), by grasp and pose bits.
+    holds: HashMap<(usize, [u64; 6], bool), bool>,
+    /// The sub-problems (ends and held state, as a two-pose [`PathKey`]) on which no carry
+    /// passed ([`Ctx::carry`]).
+    failed_carries: HashSet<PathKey>,
+    /// The rests of [`Ctx::regrasp_rests`], by the sub-problem's ends' bits.
+    regrasp_rests: HashMap<([u64; 6], [u64; 6]), Vec<Pose>>,
 }
 
 /// A dense (sub-)path and the arm's state at its start, as [`Ctx::no_grasp`] knows them: its
@@ -642,6 +721,15 @@ impl Ctx<'_, '_> {
         if !tried_before {
             self.no_grasp.insert(key, farthest);
         }
+        if depth > 0 && self.cfg.joint_carry && !tried_before {
+            let (start, goal) = (dense[0], *dense.last().expect("a path has poses"));
+            if let Some(chain) = self.carry(&start, &goal, held)? {
+                return Ok(Some(chain));
+            }
+            if self.stopped() {
+                return Ok(None);
+            }
+        }
         if depth >= self.depth_limit {
             return Ok(None);
         }
@@ -667,12 +755,18 @@ impl Ctx<'_, '_> {
                 .take(self.cfg.decouple_candidates)
                 .map(|p| (p, Split::InPlace)),
         );
+        let screened = self.regrasp_rests(&start, &goal, &dense);
+        targets.extend(screened.into_iter().map(|p| (p, Split::Regrasp)));
         let mut tried = vec![start, goal];
         for (target, kind) in targets {
             if self.out_of_budget() {
                 return Ok(None);
             }
-            let Some(mid) = self.rest_near(&target) else { continue };
+            let mid = match kind {
+                Split::Regrasp => Some(target),
+                _ => self.rest_near(&target),
+            };
+            let Some(mid) = mid else { continue };
             if tried.iter().any(|t| same_place(t, &mid)) {
                 continue;
             }
@@ -680,6 +774,7 @@ impl Ctx<'_, '_> {
             match kind {
                 Split::OnPath => self.stats.path_splits += 1,
                 Split::Clearance => self.stats.clearance_splits += 1,
+                Split::Regrasp => self.stats.regrasp_splits += 1,
                 Split::InPlace => {}
             }
             if let Some(chain) = self.split_at(&start, &mid, &goal, held, depth)? {
@@ -699,6 +794,329 @@ impl Ctx<'_, '_> {
         rests.nearest(self.problem.scene(), self.problem.object(), target).map(|p| p.pose)
     }
 
+    /// The set-downs of [`OManipConfig::regrasp_rests`] for the sub-problem from `start` to
+    /// `goal` (its dense path `dense`), best first: stable rests over its ends, its midpoint and
+    /// its waypoints of most clearance where a grasp that holds the object at `start` and one
+    /// that holds it at `goal` ([`Ctx::holds_at`]) both hold it too, by the fewer of the two
+    /// counts of such grasps (more first), then in the order drawn. Empty when no grasp holds
+    /// the object at an end.
+    fn regrasp_rests(&mut self, start: &Pose, goal: &Pose, dense: &[Pose]) -> Vec<Pose> {
+        // Grasps at each end whose pairs propose orientations.
+        const PAIRED: usize = 3;
+        let cfg = self.cfg;
+        if cfg.regrasp_rests == 0 || cfg.regrasp_faces == 0 || cfg.regrasp_yaws == 0 {
+            return Vec::new();
+        }
+        let bits = |p: &Pose| p.to_array().map(Real::to_bits);
+        let key = (bits(start), bits(goal));
+        if let Some(known) = self.regrasp_rests.get(&key) {
+            return known.clone();
+        }
+        if self.stats.rest_screens >= cfg.max_rest_screens {
+            return Vec::new();
+        }
+        let n = self.problem.grasps().len();
+        let at_start: Vec<usize> = (0..n).filter(|&g| self.holds_at(g, start, false)).collect();
+        let at_goal: Vec<usize> = match at_start.is_empty() {
+            true => Vec::new(),
+            false => (0..n).filter(|&g| self.holds_at(g, goal, false)).collect(),
+        };
+        let mut scored: Vec<(usize, usize, Pose)> = Vec::new();
+        if !at_goal.is_empty() {
+            let at = |p: &Pose| Point3::from(p.position());
+            let mut over =
+                vec![at(start), at(goal), Point3::from((start.position() + goal.position()) / 2.0)];
+            over.extend(self.clearance_waypoints(dense).into_iter().map(|i| at(&dense[i])));
+            // The ends' orientations and the one halfway between, each put down on its nearest
+            // rest over every position: the only candidates of a round object, whose every
+            // orientation rests.
+            let halfway = start.interpolate(goal, 0.5);
+            // And the orientations that turn both grasps of a pair (one holding at the start,
+            // one at the goal) halfway to approaching from above: the mean of their approach
+            // axes straight down, at two yaws.
+            let approach =
+                |g: usize| self.problem.grasps()[g].obj_from_grasp.rotation * Vector3::z();
+            let mut paired: Vec<UnitQuaternion<Real>> = Vec::new();
+            for &g1 in at_start.iter().take(PAIRED) {
+                for &g2 in at_goal.iter().take(PAIRED) {
+                    let mean = approach(g1) + approach(g2);
+                    let Some(down) = mean
+                        .try_normalize(1e-6)
+                        .and_then(|m| UnitQuaternion::rotation_between(&m, &-Vector3::z()))
+                    else {
+                        continue;
+                    };
+                    for yaw in [0.0, std::f64::consts::PI / 2.0] {
+                        paired
+                            .push(UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw) * down);
+                    }
+                }
+            }
+            let yaws: Vec<Real> = (0..cfg.regrasp_yaws)
+                .map(|k| k as Real * std::f64::consts::TAU / cfg.regrasp_yaws as Real)
+                .collect();
+            let mut candidates: Vec<Pose> = Vec::new();
+            if let Some(rests) = self.rests.as_deref() {
+                let (scene, object) = (self.problem.scene(), self.problem.object());
+                for p in &over {
+                    let kept = [start, goal, &halfway].into_iter().map(|o| o.rotation());
+                    let oriented = kept.chain(paired.iter().copied()).filter_map(|rotation| {
+                        let iso = Isometry3::from_parts(Translation3::from(p.coords), rotation);
+                        rests.nearest(scene, object, &Pose::from_isometry(&iso))
+                    });
+                    let turned = rests.rests_over(scene, object, p, cfg.regrasp_faces, &yaws);
+                    for placement in oriented.chain(turned) {
+                        let pose = placement.pose;
+                        let new = [start, goal]
+                            .into_iter()
+                            .chain(candidates.iter())
+                            .all(|q| !same_place(q, &pose));
+                        if new {
+                            candidates.push(pose);
+                        }
+                    }
+                }
+            }
+            // Counted up to `ENOUGH` grasps at each end: more do not make a rest better.
+            const ENOUGH: usize = 4;
+            for (index, rest) in candidates.into_iter().enumerate() {
+                if self.out_of_budget() || self.stats.rest_screens >= cfg.max_rest_screens {
+                    break;
+                }
+                let mut from = 0;
+                for &g in &at_start {
+                    if from == ENOUGH {
+                        break;
+                    }
+                    from += usize::from(self.holds_at(g, &rest, false));
+                }
+                let mut to = 0;
+                for &g in &at_goal {
+                    if to == ENOUGH {
+                        break;
+                    }
+                    to += usize::from(self.holds_at(g, &rest, false));
+                }
+                if from > 0 && to > 0 {
+                    scored.push((from.min(to), index, rest));
+                }
+            }
+            scored.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+        }
+        if std::env::var("OMANIP_DEBUG").is_ok() {
+            eprintln!(
+                "DEBUG regrasp_rests start {:?} goal {:?}: at_start {} at_goal {} good {} best {:?}",
+                start.to_array(),
+                goal.to_array(),
+                at_start.len(),
+                at_goal.len(),
+                scored.len(),
+                scored.first().map(|s| s.0)
+            );
+        }
+        let res: Vec<Pose> = scored.into_iter().take(cfg.regrasp_rests).map(|(.., p)| p).collect();
+        self.regrasp_rests.insert(key, res.clone());
+        res
+    }
+
+    /// Whether grasp `grasp` can hold the object at `pose`: the hand's rigid body clear of the
+    /// obstacles and within reach there, and an IK solution from the robot's home (with the
+    /// IK's restarts when `thorough`, else one descent, the quick screen's) with the arm
+    /// collision-free and the object attached. Counted as a grasp try; each grasp, pose and
+    /// `thorough` once per call.
+    fn holds_at(&mut self, grasp: usize, pose: &Pose, thorough: bool) -> bool {
+        let key = (grasp, pose.to_array().map(Real::to_bits), thorough);
+        if let Some(&known) = self.holds.get(&key) {
+            return known;
+        }
+        if self.stats.rest_screens >= self.cfg.max_rest_screens {
+            return false;
+        }
+        self.stats.rest_screens += 1;
+        let problem = self.problem;
+        let obj_from_grasp = problem.grasps()[grasp].obj_from_grasp;
+        let target =
+            problem.scene().world_from_base.inverse() * pose.to_isometry() * obj_from_grasp;
+        let holds = !self.end_blocked(&target) && {
+            let attached =
+                Attached { object: problem.object(), tool_from_obj: obj_from_grasp.inverse() };
+            let home = problem.robot().home();
+            self.free_ik(&target, &home, grasp, &attached, !thorough).is_some()
+        };
+        self.holds.insert(key, holds);
+        holds
+    }
+
+    /// The carry of [`OManipConfig::joint_carry`] from `start` to `goal`, the arm in state `held`
+    /// at the start; `None` when no grasp gives one.
+    fn carry(&mut self, start: &Pose, goal: &Pose, held: Option<&Held>) -> Result<Option<Chain>> {
+        let key = PathKey::new(&[*start, *goal], held);
+        let far = start.translation_distance(goal) > self.cfg.carry_max_translation;
+        if far || self.failed_carries.contains(&key) {
+            return Ok(None);
+        }
+        let n = self.problem.grasps().len();
+        let order: Vec<usize> = held
+            .map(|h| h.grasp)
+            .into_iter()
+            .chain((0..n).filter(|&g| Some(g) != held.map(|h| h.grasp)))
+            .collect();
+        let mut tried = 0;
+        for grasp in order {
+            if tried == self.cfg.carry_grasps || self.out_of_budget() {
+                break;
+            }
+            if !(self.holds_at(grasp, start, false) && self.holds_at(grasp, goal, false)) {
+                continue;
+            }
+            tried += 1;
+            self.stats.carries_tried += 1;
+            if let Some(chain) = self.carry_with(start, goal, grasp, held)? {
+                self.stats.carries += 1;
+                return Ok(Some(chain));
+            }
+        }
+        if !self.stopped() {
+            self.failed_carries.insert(key);
+        }
+        Ok(None)
+    }
+
+    /// One grasp's carry (see [`Ctx::carry`]).
+    fn carry_with(
+        &mut self,
+        start: &Pose,
+        goal: &Pose,
+        grasp: usize,
+        held: Option<&Held>,
+    ) -> Result<Option<Chain>> {
+        let problem = self.problem;
+        let (robot, scene) = (problem.robot(), problem.scene());
+        let obj_from_grasp = problem.grasps()[grasp].obj_from_grasp;
+        let attached =
+            Attached { object: problem.object(), tool_from_obj: obj_from_grasp.inverse() };
+        let base_from_world = scene.world_from_base.inverse();
+        let target = |p: &Pose| base_from_world * p.to_isometry() * obj_from_grasp;
+        let (dt, dr) = (self.cfg.waypoint_translation, self.cfg.waypoint_rotation);
+        // The straight lift and lowering (the ends themselves where they cannot be lifted).
+        let lifted = |p: &Pose| {
+            self.rests
+                .as_deref()
+                .and_then(|r| crate::rest::lift_off(problem, r, p, self.cfg.lift_height))
+        };
+        let lift = densify(&[*start, lifted(start).unwrap_or(*start)], dt, dr);
+        let lower = densify(&[lifted(goal).unwrap_or(*goal), *goal], dt, dr);
+        let continuing = held.filter(|h| h.grasp == grasp);
+        let home = robot.home();
+        let q_start = match continuing {
+            Some(h) => h.q.clone(),
+            None => {
+                let seed = held.map_or(home.as_slice(), |h| h.q.as_slice());
+                let Some(q) = self.free_ik(&target(start), seed, grasp, &attached, false) else {
+                    return Ok(None);
+                };
+                q
+            }
+        };
+        let lift_targets: Vec<Isometry3<Real>> = lift.iter().map(target).collect();
+        let up = match ik::solve_trajectory(
+            robot,
+            &lift_targets,
+            &q_start,
+            &self.cfg.ik,
+            self.cfg.max_joint_step,
+        )? {
+            TrajectoryOutcome::Solved(path) => path,
+            TrajectoryOutcome::Failed(_) => return Ok(None),
+        };
+        self.stats.waypoints += up.len();
+        // The lowering solved from the goal up (its first configuration from the lift's
+        // branch, then from home), reversed.
+        let lower_targets: Vec<Isometry3<Real>> = lower.iter().rev().map(target).collect();
+        let mut down = None;
+        for seed in [up.last().expect("a trajectory has waypoints").clone(), home.clone()] {
+            let Some(q_goal) = self.free_ik(&lower_targets[0], &seed, grasp, &attached, false)
+            else {
+                continue;
+            };
+            if let TrajectoryOutcome::Solved(mut path) = ik::solve_trajectory(
+                robot,
+                &lower_targets,
+                &q_goal,
+                &self.cfg.ik,
+                self.cfg.max_joint_step,
+            )? {
+                self.stats.waypoints += path.len();
+                path.reverse();
+                down = Some(path);
+                break;
+            }
+        }
+        let Some(down) = down else { return Ok(None) };
+        // The line in joint space between the lifted configurations, the object where the
+        // hand takes it.
+        let (a, b) = (up.last().expect("a trajectory has waypoints"), &down[0]);
+        let widest = a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, Real::max);
+        let steps = ((widest / self.cfg.carry_step).ceil() as usize).max(1);
+        let mut frames = vec![Isometry3::identity(); robot.n_frames()];
+        let grasp_from_obj = obj_from_grasp.inverse();
+        let mut joint_path = up.clone();
+        let mut object_path = lift.clone();
+        for k in 1..steps {
+            let s = k as Real / steps as Real;
+            let q: Vec<Real> = a.iter().zip(b).map(|(x, y)| x + (y - x) * s).collect();
+            pomnetf_kinematics::fk_into(robot, &q, &mut frames);
+            let world_from_obj = scene.world_from_base * frames[robot.tool()] * grasp_from_obj;
+            object_path.push(Pose::from_isometry(&world_from_obj));
+            joint_path.push(q);
+        }
+        joint_path.extend(down);
+        object_path.extend(lower);
+        let holding = self.holding(grasp);
+        if let PathCheck::Invalid(_) =
+            check_joint_path(&holding, scene, &joint_path, Some(&attached), &self.cfg.path_check)
+        {
+            return Ok(None);
+        }
+        let object_check = check_object_path(
+            scene,
+            problem.object(),
+            &object_path,
+            start,
+            goal,
+            &PoseMetric::default(),
+            &self.cfg.object_check,
+        );
+        if object_check.is_err() {
+            return Ok(None);
+        }
+        let lead_transit = match held.filter(|h| h.grasp != grasp) {
+            None => None,
+            Some(h) => {
+                let hand = self.open_hand(h.grasp, grasp);
+                let straight =
+                    straight_transit(&self.transit_problem(start, &hand), &h.q, &joint_path[0]);
+                let found = match straight {
+                    Some(t) => Some(t),
+                    None if self.cfg.transit.search => {
+                        self.search_transit(start, &hand, &h.q, &joint_path[0])
+                    }
+                    None => None,
+                };
+                match found {
+                    Some(t) => Some(t),
+                    None => {
+                        self.stats.transit_failures += 1;
+                        return Ok(None);
+                    }
+                }
+            }
+        };
+        let segment =
+            Segment { grasp: problem.plan_grasp(grasp), object_path, joint_path, smoothed: false };
+        Ok(Some(Chain { segments: vec![segment], regrasps: Vec::new(), lead_transit }))
+    }
+
     /// Both halves of a decouple at `mid`, each solved recursively, joined.
     fn split_at(
         &mut self,
@@ -709,16 +1127,29 @@ impl Ctx<'_, '_> {
         depth: usize,
     ) -> Result<Option<Chain>> {
         self.stats.decouples += 1;
-        let Some(first_path) = self.replan_half(start, mid) else { return Ok(None) };
-        let Some(first) = self.solve(&first_path, held, depth + 1)? else {
-            return Ok(None);
-        };
+        let Some(first) = self.half(start, mid, held, depth + 1)? else { return Ok(None) };
         let held_mid = chain_end(&first);
-        let Some(second_path) = self.replan_half(mid, goal) else { return Ok(None) };
-        let Some(second) = self.solve(&second_path, Some(&held_mid), depth + 1)? else {
+        let Some(second) = self.half(mid, goal, Some(&held_mid), depth + 1)? else {
             return Ok(None);
         };
         Ok(Some(join(first, second, mid)))
+    }
+
+    /// One half of a decouple from `a` to `b`: solved on the path function's object path,
+    /// or, when the path function gives none, by a carry in joint space
+    /// ([`OManipConfig::joint_carry`]).
+    fn half(
+        &mut self,
+        a: &Pose,
+        b: &Pose,
+        held: Option<&Held>,
+        depth: usize,
+    ) -> Result<Option<Chain>> {
+        match self.replan_half(a, b) {
+            Some(path) => self.solve(&path, held, depth),
+            None if self.cfg.joint_carry => self.carry(a, b, held),
+            None => Ok(None),
+        }
     }
 
     /// The waypoints of [`OManipConfig::clearance_splits`]: interior waypoints of `dense` in
@@ -1086,6 +1517,8 @@ enum Split {
     Clearance,
     /// An in-place rotation of Alg. 1.
     InPlace,
+    /// A rest chosen by the grasps that hold the object there ([`Ctx::regrasp_rests`]).
+    Regrasp,
 }
 
 /// True when two rests are the same place for decouple: within 5 mm and 0.05 rad.

@@ -251,6 +251,17 @@ pub struct OManipStats {
     /// Of the decouples, the splits at the path's waypoints of most clearance
     /// ([`crate::OManipConfig::clearance_splits`]).
     pub clearance_splits: usize,
+    /// Of the decouples, the splits at rests screened by the grasps that reach them
+    /// ([`crate::OManipConfig::regrasp_rests`]).
+    pub regrasp_splits: usize,
+    /// Grasp screens at candidate regrasp rests and at the ends of the sub-problems they join
+    /// (one IK descent each, most refused without IK; counted in `grasps_tried` too).
+    pub rest_screens: usize,
+    /// Carries in joint space tried on decouple's sub-problems
+    /// ([`crate::OManipConfig::joint_carry`]), one per grasp.
+    pub carries_tried: usize,
+    /// Of those, the ones that gave the sub-problem's motion.
+    pub carries: usize,
     /// Deepest recursion level reached (0: the whole path).
     pub max_depth: usize,
     /// Object paths asked of the path function (the halves of decouple).

@@ -565,3 +565,47 @@ support = true
     let below = Point3::new(0.5, 0.3, 0.399);
     assert!(drum.shape.contains_point(&drum.world_from_shape, &below));
 }
+
+#[test]
+fn rests_over_a_point_put_each_face_down_under_it_at_each_yaw() {
+    let object = box_object();
+    let rests = rests(&object);
+    let scene = tabletop();
+    let yaws = [0.0, PI / 2.0, PI, 1.5 * PI];
+    // 25 cm above the table, in its corner away from the block.
+    let point = Point3::new(0.3, 0.22, 0.25);
+    let over = rests.rests_over(&scene, &object, &point, 6, &yaws);
+    let mut faces: Vec<usize> = over.iter().map(|p| p.face).collect();
+    faces.dedup();
+    assert!(faces.len() >= 3, "faces {faces:?}");
+    assert!(over.len() <= 6 * yaws.len());
+    for p in &over {
+        assert_eq!(p.support, 0);
+        assert_relative_eq!(p.pose.x, 0.3, epsilon = 1e-12);
+        assert_relative_eq!(p.pose.y, 0.22, epsilon = 1e-12);
+        check_rest(&scene, &object, &rests, p);
+        let down = p.pose.rotation() * rests.faces()[p.face].normal;
+        assert_relative_eq!(down.z, -1.0, epsilon = 1e-9);
+    }
+    // Of one face, the yaws turn the rest about the table's normal by quarters.
+    let upright: Vec<&Placement> = over.iter().filter(|p| p.face == faces[0]).collect();
+    assert!(upright.len() >= 2);
+    for w in upright.windows(2) {
+        let turn = w[1].pose.rotation() * w[0].pose.rotation().inverse();
+        let (axis, angle) = turn.axis_angle().unwrap();
+        assert_relative_eq!(axis.z.abs(), 1.0, epsilon = 1e-9);
+        let quarters = angle / (PI / 2.0);
+        assert_relative_eq!(quarters, quarters.round(), epsilon = 1e-9);
+    }
+    // One face only; none beside the table; none for a ball (every orientation rests).
+    let first = rests.rests_over(&scene, &object, &point, 1, &yaws);
+    assert!(!first.is_empty() && first.iter().all(|p| p.face == 0));
+    assert!(rests.rests_over(&scene, &object, &Point3::new(0.9, 0.0, 0.2), 6, &yaws).is_empty());
+    let ball = primitive_object("ball", Primitive::Sphere { radius: 0.03 });
+    assert!(
+        Rests::new(&ball, &RestConfig::default())
+            .unwrap()
+            .rests_over(&scene, &ball, &point, 6, &yaws)
+            .is_empty()
+    );
+}

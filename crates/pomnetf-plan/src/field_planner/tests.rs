@@ -211,6 +211,31 @@ fn a_box_turned_over_is_solved_through_decouple_with_a_regrasp_on_the_table() {
 }
 
 #[test]
+fn a_flow_that_stops_short_is_still_decoupled_at_rests() {
+    let f = fixture();
+    // The box turned over on the table, with a flow of three steps: it never reaches an end,
+    // so every half of the decouple is carried in joint space between rests.
+    let start = on_table(&f, -Vector3::z(), [-0.15, 0.18], 0.0);
+    let goal = on_table(&f, Vector3::z(), [-0.15, 0.18], 0.0);
+    let stalling = |decouple_unmet| FieldPlannerConfig {
+        flow: FlowConfig { max_steps: 3, ..FlowConfig::default() },
+        decouple_unmet,
+        ..FieldPlannerConfig::default()
+    };
+    let outcome = plan(&f, constant(), stalling(true), start, goal);
+    let p = outcome.plan().unwrap_or_else(|| panic!("solved through decouple: {outcome:?}"));
+    assert_eq!(p.stats.flow.map(|s| s.stop), Some(crate::FlowStop::StepLimit));
+    assert!(p.stats.omanip.carries >= 2 && !p.regrasps.is_empty(), "{:?}", p.stats.omanip);
+    match plan(&f, constant(), stalling(false), start, goal) {
+        PlanOutcome::Failed(failure) => {
+            assert!(matches!(failure.reason, FailureReason::ObjectPath { .. }));
+            assert_eq!(failure.stats.omanip, Default::default(), "no OManip when off");
+        }
+        PlanOutcome::Solved(_) => panic!("off, a flow that stops short fails"),
+    }
+}
+
+#[test]
 fn failures_are_outcomes_with_reasons() {
     let f = fixture();
     let start = Pose::new(0.35, 0.18, 0.1, 0.0, 0.0, 0.0);
@@ -245,6 +270,7 @@ fn failures_are_outcomes_with_reasons() {
         constant(),
         FieldPlannerConfig {
             flow: FlowConfig { max_steps: 3, ..FlowConfig::default() },
+            decouple_unmet: false,
             ..FieldPlannerConfig::default()
         },
     )

@@ -131,8 +131,10 @@ fn settings_out_of_range_are_refused() {
     assert!(err.contains("omanip.waypoint_translation"), "{err}");
     let cfg = OManipConfig { first_waypoint_attempts: 0, ..OManipConfig::default() };
     assert!(cfg.check().is_err());
-    let cfg = OManipConfig { decouple_candidates: 0, ..OManipConfig::default() };
-    assert!(cfg.check().unwrap_err().to_string().contains("omanip.decouple_candidates"));
+    let cfg = OManipConfig { carry_step: 0.0, ..OManipConfig::default() };
+    assert!(cfg.check().unwrap_err().to_string().contains("omanip.carry_step"));
+    let cfg = OManipConfig { carry_max_translation: Real::NAN, ..OManipConfig::default() };
+    assert!(cfg.check().unwrap_err().to_string().contains("omanip.carry_max_translation"));
     let transit = crate::TransitConfig { extend_step: -0.1, ..Default::default() };
     let cfg = OManipConfig { transit, ..OManipConfig::default() };
     assert!(cfg.check().unwrap_err().to_string().contains("omanip.transit.extend_step"));
@@ -228,11 +230,9 @@ fn a_spent_work_budget_stops_omanip_with_its_name() {
             Budget::GraspTries,
             used.grasps_tried / 2,
         ),
-        (
-            OManipConfig { max_ik_waypoints: used.waypoints / 2, ..OManipConfig::default() },
-            Budget::IkWaypoints,
-            used.waypoints / 2,
-        ),
+        // One waypoint: spent by the first motion followed (a budget is looked at before each
+        // grasp try and decouple, so the last piece of work of a plan may overshoot it).
+        (OManipConfig { max_ik_waypoints: 1, ..OManipConfig::default() }, Budget::IkWaypoints, 1),
     ] {
         let run = || omanip(&problem, &[start, goal], &mut straight_path, &cfg, deadline).unwrap();
         let OManipOutcome::Failed(failure) = run() else { panic!("{budget:?}: solved") };
@@ -296,18 +296,25 @@ fn grasps_with_the_hand_in_the_table_are_refused_before_ik_and_screening_loses_n
     }
 }
 
-#[test]
-fn every_decouple_sets_the_object_down_on_a_stable_rest() {
-    use crate::plan::Plan;
-    use crate::validate::{PlanValidationConfig, check_plan};
+/// The sugar box from standing on the table's left to lying on its narrow side on the right,
+/// turned: both ends stable rests, on either side of the block.
+struct TurnedBox {
+    scene: pomnetf_geometry::Scene,
+    object: pomnetf_geometry::Object,
+    robot: pomnetf_kinematics::Robot,
+    grasps: Vec<pomnetf_kinematics::Grasp>,
+    rests: pomnetf_geometry::placement::Rests,
+    start: Pose,
+    goal: Pose,
+}
+
+fn turned_box() -> TurnedBox {
     use pomnetf_geometry::math::Vector3;
     use pomnetf_geometry::placement::{RestConfig, Rests};
     use pomnetf_geometry::{Object, Scene};
     use pomnetf_kinematics::Robot;
     use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
 
-    // The sugar box from standing on the table's left to lying on its narrow side on the
-    // right, turned, along the straight path a baseline would give (beside the block).
     let scene = Scene::builtin("tabletop").unwrap();
     let object = Object::builtin("004_sugar_box").unwrap();
     let robot = Robot::panda();
@@ -325,25 +332,78 @@ fn every_decouple_sets_the_object_down_on_a_stable_rest() {
     for end in [&start, &goal] {
         rests.rest_of(&scene, &object, end).expect("the ends rest on the table");
     }
-    let problem =
-        Problem::new(&scene, &object, &robot, &grasps, start, goal).unwrap().with_rests(&rests);
-    let path =
-        crate::rest::via_lifts(&problem, Some(&rests), 0.03, &start, &goal, &mut straight_path)
-            .unwrap();
+    TurnedBox { scene, object, robot, grasps, rests, start, goal }
+}
+
+impl TurnedBox {
+    fn problem(&self) -> Problem<'_> {
+        Problem::new(&self.scene, &self.object, &self.robot, &self.grasps, self.start, self.goal)
+            .unwrap()
+            .with_rests(&self.rests)
+    }
+
+    /// Every regrasp of a solved outcome is on a stable rest, and the plan passes the
+    /// validator and the independent oracle (its own rest rule included).
+    #[track_caller]
+    fn check(&self, name: &str, solution: &OManipSolution) {
+        use crate::plan::Plan;
+        use crate::validate::{PlanValidationConfig, check_plan};
+        let problem = self.problem();
+        for r in &solution.regrasps {
+            let rest = self.rests.rest_of(&self.scene, &self.object, &r.pose);
+            assert!(rest.is_ok(), "{name}: regrasp at {:?}: {rest:?}", r.pose);
+        }
+        let plan =
+            Plan::new("test", &problem, solution.segments.clone(), solution.regrasps.clone());
+        let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
+        assert!(checked.is_ok(), "{name}: {checked:?}");
+        let json = serde_json::to_string(&plan).unwrap();
+        let cfg = pomnetf_oracle::OracleConfig::default();
+        pomnetf_oracle::panda::check_solved(name, &json, &self.scene, &self.object, &cfg);
+    }
+}
+
+#[test]
+fn every_decouple_sets_the_object_down_on_a_stable_rest() {
+    // Along the straight path a baseline would give (beside the block).
+    let case = turned_box();
+    let problem = case.problem();
+    let path = crate::rest::via_lifts(
+        &problem,
+        Some(&case.rests),
+        0.03,
+        &case.start,
+        &case.goal,
+        &mut straight_path,
+    )
+    .unwrap();
     let run = |cfg: &OManipConfig| {
         let deadline = Instant::now() + std::time::Duration::from_secs(30);
         omanip(&problem, &path, &mut straight_path, cfg, deadline).unwrap()
     };
+    // The geometric set-downs alone (no rests screened by the grasps, no carries).
+    let geometric =
+        OManipConfig { regrasp_rests: 0, joint_carry: false, ..OManipConfig::default() };
     let mut solved = 0;
     for (name, cfg) in [
         ("default", OManipConfig::default()),
         (
             "path splits only",
-            OManipConfig { clearance_splits: 0, decouple_candidates: 1, ..OManipConfig::default() },
+            OManipConfig { clearance_splits: 0, decouple_candidates: 1, ..geometric.clone() },
         ),
         (
             "in-place only",
-            OManipConfig { split_on_path: false, clearance_splits: 0, ..OManipConfig::default() },
+            OManipConfig { split_on_path: false, clearance_splits: 0, ..geometric.clone() },
+        ),
+        (
+            "screened rests first",
+            OManipConfig {
+                split_on_path: false,
+                clearance_splits: 0,
+                decouple_candidates: 1,
+                joint_carry: false,
+                ..OManipConfig::default()
+            },
         ),
     ] {
         let outcome = run(&cfg);
@@ -356,19 +416,79 @@ fn every_decouple_sets_the_object_down_on_a_stable_rest() {
         );
         let OManipOutcome::Solved(solution) = outcome else { continue };
         solved += 1;
-        for r in &solution.regrasps {
-            let rest = rests.rest_of(&scene, &object, &r.pose);
-            assert!(rest.is_ok(), "{name}: regrasp at {:?}: {rest:?}", r.pose);
-        }
-        let plan = Plan::new("test", &problem, solution.segments, solution.regrasps);
-        let checked = check_plan(&problem, &plan, &PlanValidationConfig::default());
-        assert!(checked.is_ok(), "{name}: {checked:?}");
-        // The independent oracle, its own rest rule included.
-        let json = serde_json::to_string(&plan).unwrap();
-        let cfg = pomnetf_oracle::OracleConfig::default();
-        pomnetf_oracle::panda::check_solved(name, &json, &scene, &object, &cfg);
+        case.check(name, &solution);
     }
     assert!(solved >= 1);
+}
+
+#[test]
+fn the_rests_screened_by_the_grasps_alone_solve_the_turned_box() {
+    let case = turned_box();
+    let problem = case.problem();
+    let path = [case.start, case.goal];
+    // No other set-down, no carry.
+    let cfg = OManipConfig {
+        split_on_path: false,
+        clearance_splits: 0,
+        decouple_candidates: 0,
+        joint_carry: false,
+        ..OManipConfig::default()
+    };
+    let deadline = Instant::now() + std::time::Duration::from_secs(30);
+    let outcome = omanip(&problem, &path, &mut straight_path, &cfg, deadline).unwrap();
+    let OManipOutcome::Solved(solution) = outcome else { panic!("not solved: {outcome:?}") };
+    let stats = solution.stats;
+    assert!(stats.regrasp_splits >= 1 && stats.rest_screens > 0, "{stats:?}");
+    assert!(!solution.regrasps.is_empty());
+    case.check("screened rests", &solution);
+    // Off, nothing is set down, and the screen does no work.
+    let off = OManipConfig { regrasp_rests: 0, ..cfg };
+    let deadline = Instant::now() + std::time::Duration::from_secs(30);
+    let OManipOutcome::Failed(failure) =
+        omanip(&problem, &path, &mut straight_path, &off, deadline).unwrap()
+    else {
+        panic!("one grasp does not turn the box");
+    };
+    let stats = failure.stats;
+    assert_eq!((stats.decouples, stats.rest_screens), (0, 0), "{stats:?}");
+}
+
+#[test]
+fn halves_with_no_object_path_are_carried_in_joint_space() {
+    // A path function that never gives a path: every half of a decouple is a carry, lifted
+    // off one rest and lowered onto the next, checked as every segment.
+    let case = turned_box();
+    let problem = case.problem();
+    let path = [case.start, case.goal];
+    let mut nothing = |_: &Pose, _: &Pose| None;
+    let deadline = Instant::now() + std::time::Duration::from_secs(30);
+    // Carries as far as the ends are apart (34 cm; by default only 10 cm: longer ways are the
+    // path function's, and this one has none).
+    let cfg = OManipConfig { carry_max_translation: 1.0, ..OManipConfig::default() };
+    let short = OManipConfig::default();
+    let outcome = omanip(&problem, &path, &mut nothing, &short, deadline).unwrap();
+    assert!(matches!(outcome, OManipOutcome::Failed(_)), "{outcome:?}");
+    let outcome = omanip(&problem, &path, &mut nothing, &cfg, deadline).unwrap();
+    let OManipOutcome::Solved(solution) = outcome else { panic!("not solved: {outcome:?}") };
+    let stats = solution.stats;
+    // (A carry that goes on with the held grasp joins the one before it into one segment.)
+    assert!(stats.carries >= solution.segments.len(), "{stats:?}");
+    assert!(stats.carries >= 2 && stats.carries <= stats.carries_tried, "{stats:?}");
+    for s in &solution.segments {
+        // Each carry starts and ends with the straight lift and lowering along the normal.
+        let (first, second) = (s.object_path[0], s.object_path[1]);
+        assert!(second.z > first.z && (second.x - first.x).abs() < 1e-9, "{first:?} {second:?}");
+        for w in s.joint_path.windows(2) {
+            let step = w[0].iter().zip(&w[1]).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
+            assert!(step <= cfg.max_joint_step + 1e-9, "joint step {step}");
+        }
+    }
+    case.check("carries", &solution);
+    // Off, the same problem has no motion.
+    let off = OManipConfig { joint_carry: false, ..cfg };
+    let deadline = Instant::now() + std::time::Duration::from_secs(30);
+    let outcome = omanip(&problem, &path, &mut nothing, &off, deadline).unwrap();
+    assert!(matches!(outcome, OManipOutcome::Failed(_)), "{outcome:?}");
 }
 
 #[test]
