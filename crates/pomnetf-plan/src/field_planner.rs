@@ -57,9 +57,10 @@ pub struct FieldPlannerConfig {
     /// Bisection levels of those shortcuts (0: the whole path only). Default: 4.
     pub unwind_depth: usize,
     /// When the flow from the start stops short of the goal (a local minimum of the learned
-    /// field), whether OManip still decouples the problem, each half from the flow again
-    /// (an extension where the paper is silent: it counts such a flow as a failure); a plan
-    /// found that way fails as the flow did when OManip finds none. Default: true.
+    /// field), whether OManip still gets the straight path between the ends, which it decouples
+    /// where that path is invalid, each half from the flow again (an extension where the
+    /// paper is silent: it counts such a flow as a failure); when OManip finds no motion the
+    /// call fails as the flow did. Default: true.
     pub decouple_unmet: bool,
 }
 
@@ -150,8 +151,9 @@ impl<F: TimeField> Planner for FieldPlanner<F> {
             gap: path.gap,
         });
         // A flow that does not reach the goal leaves OManip the straight path between the
-        // ends: it fails the object check, and decouple splits the problem at rests, each half
-        // from the flow again (see the module doc).
+        // (lifted) ends, tried as any path: where it fails the object check (the benchmark's
+        // cases are drawn so), decouple splits the problem at rests, each half from the flow
+        // again (see the module doc).
         let flow_failure =
             (!path.met()).then_some(FailureReason::ObjectPath { stop: path.stop, gap: path.gap });
         if let Some(failure) = flow_failure.clone().filter(|_| !self.cfg.decouple_unmet) {
