@@ -903,17 +903,6 @@ impl Ctx<'_, '_> {
             }
             scored.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
         }
-        if std::env::var("OMANIP_DEBUG").is_ok() {
-            eprintln!(
-                "DEBUG regrasp_rests start {:?} goal {:?}: at_start {} at_goal {} good {} best {:?}",
-                start.to_array(),
-                goal.to_array(),
-                at_start.len(),
-                at_goal.len(),
-                scored.len(),
-                scored.first().map(|s| s.0)
-            );
-        }
         let res: Vec<Pose> = scored.into_iter().take(cfg.regrasp_rests).map(|(.., p)| p).collect();
         self.regrasp_rests.insert(key, res.clone());
         res
@@ -1055,16 +1044,17 @@ impl Ctx<'_, '_> {
         let Some(down) = down else { return Ok(None) };
         // The line in joint space between the lifted configurations, the object where the
         // hand takes it.
-        let (a, b) = (up.last().expect("a trajectory has waypoints"), &down[0]);
-        let widest = a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, Real::max);
+        let a = up.last().expect("a trajectory has waypoints").clone();
+        let b = down[0].clone();
+        let widest = a.iter().zip(&b).map(|(x, y)| (y - x).abs()).fold(0.0, Real::max);
         let steps = ((widest / self.cfg.carry_step).ceil() as usize).max(1);
         let mut frames = vec![Isometry3::identity(); robot.n_frames()];
         let grasp_from_obj = obj_from_grasp.inverse();
-        let mut joint_path = up.clone();
-        let mut object_path = lift.clone();
+        let mut joint_path = up;
+        let mut object_path = lift;
         for k in 1..steps {
             let s = k as Real / steps as Real;
-            let q: Vec<Real> = a.iter().zip(b).map(|(x, y)| x + (y - x) * s).collect();
+            let q: Vec<Real> = a.iter().zip(&b).map(|(x, y)| x + (y - x) * s).collect();
             pomnetf_kinematics::fk_into(robot, &q, &mut frames);
             let world_from_obj = scene.world_from_base * frames[robot.tool()] * grasp_from_obj;
             object_path.push(Pose::from_isometry(&world_from_obj));
