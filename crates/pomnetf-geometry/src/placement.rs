@@ -24,6 +24,17 @@
 //! center of mass's height above the face: a low object needs less margin than a tall one to
 //! tilt by the same angle before it tips over.
 //!
+//! What touches the support: a face down, its *contact set* is the points of the geometry
+//! within [`RestConfig::contact_band`] of its plane (the vertices of boxes and polyhedra, points
+//! around cylinders' rims, the lowest points of balls and capsules' caps: the exact contacts of
+//! those shapes). A face is a resting face only when a plane fitted through its contact set is
+//! within [`RestConfig::contact_tilt_tolerance`] of it (the object lies on the face, not on a
+//! few points rising off it), and a curved face only when its center of mass also projects
+//! inside the contact set's polygon by [`RestConfig::curved_com_margin`] (within
+//! `contact_band` of a point or line contact of round parts): a facet of a tessellated curved
+//! surface only approximates where the true surface touches, and off the surface's lowest roll
+//! the object would roll on.
+//!
 //! Round objects: an object with no flat resting face (a ball, a screwdriver of cylinders and
 //! capsules) rests on its curved surface instead: its resting faces are then the curved facets of
 //! the tessellated hull over which its center of mass lies (margin above zero), each placed at the
@@ -78,6 +89,16 @@ pub struct RestConfig {
     /// Hull facets whose normals differ by less than this are merged into one face, radians.
     /// Default: 0.01.
     pub coplanar_angle: Real,
+    /// The contact set of a face down is the points of the object's geometry within this of
+    /// the face's plane, meters (see the module docs). Default: 0.0005.
+    pub contact_band: Real,
+    /// Largest angle between a face's plane and the plane fitted through its contact set,
+    /// radians. Default: 0.01.
+    pub contact_tilt_tolerance: Real,
+    /// How far inside its contact polygon the center of mass must project on a curved face,
+    /// meters (on a point or line contact of round parts it must project within
+    /// `contact_band` of it). Default: 0.0015.
+    pub curved_com_margin: Real,
     /// The center of mass's projection lies at least this far inside the support's rectangle,
     /// meters. Default: 0.005.
     pub edge_margin: Real,
@@ -101,6 +122,9 @@ impl Default for RestConfig {
             height_tolerance: 0.003,
             tilt_tolerance: 0.02,
             coplanar_angle: 0.01,
+            contact_band: 0.0005,
+            contact_tilt_tolerance: 0.01,
+            curved_com_margin: 0.0015,
             edge_margin: 0.005,
             penetration_tolerance: 1e-6,
             curve_segments: 32,
@@ -285,9 +309,16 @@ impl Rests {
         let required = |face: &RestingFace| {
             cfg.min_com_margin.min(face.com_height.max(0.0) * cfg.min_tip_angle.tan())
         };
+        // What touches the support with the face down: flat enough, and on a curved face (where
+        // the facet only approximates where the surface touches) the center of mass over it.
+        let settled = |face: &RestingFace, frame: &FaceFrame| {
+            let contact = contact_set(&parts, face, frame, &com, cfg);
+            contact.tilt <= cfg.contact_tilt_tolerance
+                && (face.flat || contact.holds(cfg.curved_com_margin, cfg.contact_band))
+        };
         let mut chosen: Vec<(RestingFace, FaceFrame)> = candidates
             .iter()
-            .filter(|(f, _)| f.flat && f.com_margin >= required(f))
+            .filter(|(f, frame)| f.flat && f.com_margin >= required(f) && settled(f, frame))
             .map(|(f, frame)| {
                 (RestingFace { required_margin: required(f), ..f.clone() }, frame.clone())
             })
@@ -297,7 +328,9 @@ impl Rests {
             for want_flat in [false, true] {
                 chosen = candidates
                     .iter()
-                    .filter(|(f, _)| f.flat == want_flat && f.com_margin > 0.0)
+                    .filter(|(f, frame)| {
+                        f.flat == want_flat && f.com_margin > 0.0 && settled(f, frame)
+                    })
                     .map(|(f, frame)| {
                         (RestingFace { required_margin: 0.0, ..f.clone() }, frame.clone())
                     })
@@ -944,6 +977,190 @@ fn push_sphere(
     }
 }
 
+/// Points per rim of a cylinder in a contact set.
+const CONTACT_RIM_POINTS: usize = 128;
+
+/// Smallest area of a contact polygon, square meters; below it the contact is a point or a
+/// segment.
+const MIN_CONTACT_AREA: Real = 1e-8;
+
+/// What touches a support with a face down: the points of the geometry within
+/// `contact_band` of the face's plane, as seen in the face's frame.
+struct Contact {
+    /// Angle between the face's plane and the plane fitted through the points, radians (0 when
+    /// they span no plane).
+    tilt: Real,
+    /// How far inside the points' 2-D hull the center of mass projects, meters (negative:
+    /// outside), when the hull has an area.
+    inside: Option<Real>,
+    /// Distance from the center of mass's projection to the hull, meters.
+    distance: Real,
+    /// True when every point comes from a round surface (a ball, a capsule's cap).
+    round: bool,
+}
+
+impl Contact {
+    /// Whether the contact holds the center of mass: inside a contact polygon by `margin`, or
+    /// within `reach` of a point or line contact of round parts.
+    fn holds(&self, margin: Real, reach: Real) -> bool {
+        match self.inside {
+            Some(inside) => inside >= margin,
+            None => self.round && self.distance <= reach,
+        }
+    }
+}
+
+/// The contact set of `face` down: vertices of boxes and polyhedra, points around the rims of
+/// cylinders and the lowest points of balls and capsule caps (the exact contacts of those),
+/// within `cfg.contact_band` of the face's plane.
+fn contact_set(
+    parts: &[(Isometry3<Real>, SharedShape)],
+    face: &RestingFace,
+    frame: &FaceFrame,
+    com: &Point3<Real>,
+    cfg: &RestConfig,
+) -> Contact {
+    let n = face.normal;
+    let mut points: Vec<(Point3<Real>, bool)> = Vec::new();
+    for (iso, shape) in parts {
+        push_contact_points(iso, shape.as_ref(), &n, &mut points);
+    }
+    // (u, v, depth below the plane) of the points in the band.
+    let near: Vec<([Real; 3], bool)> = points
+        .iter()
+        .filter_map(|(p, round)| {
+            let depth = face.offset - n.dot(&p.coords);
+            (depth <= cfg.contact_band)
+                .then(|| ([frame.u.dot(&p.coords), frame.v.dot(&p.coords), depth], *round))
+        })
+        .collect();
+    let flat: Vec<[Real; 2]> = near.iter().map(|(p, _)| [p[0], p[1]]).collect();
+    let hull = convex_polygon(&flat);
+    let c = [com.coords.dot(&frame.u), com.coords.dot(&frame.v)];
+    let round = near.iter().all(|(_, r)| *r);
+    let area = polygon_area(&hull);
+    let inside = (hull.len() >= 3 && area >= MIN_CONTACT_AREA).then(|| inside_distance(&hull, &c));
+    Contact { tilt: fitted_tilt(&near), inside, distance: distance_to_points(&hull, &c), round }
+}
+
+/// The points of one shape that can touch a plane below it, `down` being the plane's outward
+/// normal in the object frame (the face's normal), each flagged round or not.
+fn push_contact_points(
+    iso: &Isometry3<Real>,
+    shape: &dyn Shape,
+    down: &Vector3<Real>,
+    out: &mut Vec<(Point3<Real>, bool)>,
+) {
+    let local_down = iso.inverse_transform_vector(down);
+    match shape.as_typed_shape() {
+        TypedShape::Cuboid(c) => {
+            let h = c.half_extents;
+            for k in 0..8 {
+                let s = |i: usize| if k >> i & 1 == 1 { 1.0 } else { -1.0 };
+                out.push((iso * Point3::new(s(0) * h.x, s(1) * h.y, s(2) * h.z), false));
+            }
+        }
+        TypedShape::ConvexPolyhedron(p) => out.extend(p.points().iter().map(|v| (iso * v, false))),
+        TypedShape::Cylinder(c) => {
+            for k in 0..CONTACT_RIM_POINTS {
+                let a = TAU * k as Real / CONTACT_RIM_POINTS as Real;
+                let (x, z) = (c.radius * a.cos(), c.radius * a.sin());
+                out.push((iso * Point3::new(x, -c.half_height, z), false));
+                out.push((iso * Point3::new(x, c.half_height, z), false));
+            }
+        }
+        TypedShape::Ball(b) => out.push((iso * Point3::from(local_down * b.radius), true)),
+        TypedShape::Capsule(c) => {
+            out.push((iso * (c.segment.a + local_down * c.radius), true));
+            out.push((iso * (c.segment.b + local_down * c.radius), true));
+        }
+        TypedShape::Compound(c) => {
+            for (sub, part) in c.shapes() {
+                push_contact_points(&(iso * sub), part.as_ref(), down, out);
+            }
+        }
+        _ => {
+            if let Some(map) = shape.as_support_map() {
+                out.push((iso * map.local_support_point(&local_down), true));
+            }
+        }
+    }
+}
+
+fn polygon_area(hull: &[[Real; 2]]) -> Real {
+    let n = hull.len();
+    (0..n)
+        .map(|i| {
+            let (p, q) = (hull[i], hull[(i + 1) % n]);
+            (p[0] * q[1] - q[0] * p[1]) / 2.0
+        })
+        .sum::<Real>()
+        .abs()
+}
+
+/// How far inside the counter-clockwise convex polygon `hull` the point lies (negative outside).
+fn inside_distance(hull: &[[Real; 2]], c: &[Real; 2]) -> Real {
+    let n = hull.len();
+    (0..n)
+        .map(|i| {
+            let (p, q) = (hull[i], hull[(i + 1) % n]);
+            let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+            let len = dx.hypot(dy);
+            (-dy * (c[0] - p[0]) + dx * (c[1] - p[1])) / len
+        })
+        .fold(Real::INFINITY, Real::min)
+}
+
+/// Distance from `c` to the nearest point or edge of `hull` (0 inside a polygon).
+fn distance_to_points(hull: &[[Real; 2]], c: &[Real; 2]) -> Real {
+    if hull.len() >= 3 && inside_distance(hull, c) >= 0.0 {
+        return 0.0;
+    }
+    let n = hull.len();
+    let seg = |p: [Real; 2], q: [Real; 2]| {
+        let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+        let len2 = dx * dx + dy * dy;
+        let t = if len2 > 0.0 {
+            (((c[0] - p[0]) * dx + (c[1] - p[1]) * dy) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (c[0] - p[0] - t * dx).hypot(c[1] - p[1] - t * dy)
+    };
+    match n {
+        0 => Real::INFINITY,
+        1 => seg(hull[0], hull[0]),
+        _ => (0..n).map(|i| seg(hull[i], hull[(i + 1) % n])).fold(Real::INFINITY, Real::min),
+    }
+}
+
+/// The angle between the plane depth = 0 and the least-squares plane depth = a u + b v + c
+/// through the points; 0 when they span no plane.
+fn fitted_tilt(points: &[([Real; 3], bool)]) -> Real {
+    if points.len() < 3 {
+        return 0.0;
+    }
+    let n = points.len() as Real;
+    let mean = points.iter().fold([0.0; 3], |s, (p, _)| [s[0] + p[0], s[1] + p[1], s[2] + p[2]]);
+    let mean = mean.map(|m| m / n);
+    let (mut sxx, mut sxy, mut syy, mut sxz, mut syz) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (p, _) in points {
+        let d = [p[0] - mean[0], p[1] - mean[1], p[2] - mean[2]];
+        sxx += d[0] * d[0];
+        sxy += d[0] * d[1];
+        syy += d[1] * d[1];
+        sxz += d[0] * d[2];
+        syz += d[1] * d[2];
+    }
+    let det = sxx * syy - sxy * sxy;
+    if det <= 1e-12 * (sxx + syy).powi(2) {
+        return 0.0;
+    }
+    let a = (sxz * syy - syz * sxy) / det;
+    let b = (syz * sxx - sxz * sxy) / det;
+    a.hypot(b).atan()
+}
+
 /// The radius when every part is a ball centered at the center of mass.
 fn round_radius(
     parts: &[(Isometry3<Real>, SharedShape)],
@@ -970,6 +1187,9 @@ fn check_config(cfg: &RestConfig) -> Result<()> {
         ("min_tip_angle", cfg.min_tip_angle),
         ("tilt_tolerance", cfg.tilt_tolerance),
         ("coplanar_angle", cfg.coplanar_angle),
+        ("contact_band", cfg.contact_band),
+        ("contact_tilt_tolerance", cfg.contact_tilt_tolerance),
+        ("curved_com_margin", cfg.curved_com_margin),
         ("edge_margin", cfg.edge_margin),
         ("penetration_tolerance", cfg.penetration_tolerance),
     ];

@@ -79,9 +79,11 @@ pub struct OracleConfig {
     pub limit_tolerance: f64,
     /// Check the rest rule at every regrasp. Default: true.
     pub rest_rule: bool,
-    /// Highest the object's lowest point may be above its support, m; the contact set is the
-    /// points this close to the support's plane. Default: 0.003.
+    /// Highest the object's lowest point may be above its support, m. Default: 0.003.
     pub rest_height_tolerance: f64,
+    /// The contact set is the points of the object within this of its lowest point, m: what
+    /// touches the support once the object has settled onto it. Default: 0.0005.
+    pub rest_contact_band: f64,
     /// Largest angle between the support's plane and a plane fitted through the contact set,
     /// rad. Default: 0.02.
     pub rest_tilt_tolerance: f64,
@@ -105,6 +107,7 @@ impl Default for OracleConfig {
             limit_tolerance: 1e-9,
             rest_rule: true,
             rest_height_tolerance: 3e-3,
+            rest_contact_band: 5e-4,
             rest_tilt_tolerance: 0.02,
             rest_com_margin: 1e-3,
         }

@@ -7,10 +7,14 @@
 //!    support's rectangle;
 //! 2. its lowest point lies within `[-contact_tolerance, rest_height_tolerance]` of the
 //!    support's plane;
-//! 3. its *contact set*, the points of its parts within `rest_height_tolerance` of the plane
-//!    (the vertices of polyhedra and boxes, points around the rims of cylinders, the lowest
-//!    points of balls and of capsules' end caps), spans a polygon that is not tilted: a plane
-//!    fit through them is within `rest_tilt_tolerance` of the support's plane;
+//! 3. its *contact set*, the points of its parts within `rest_contact_band` of its lowest
+//!    point (the vertices of polyhedra and boxes, points around the rims of cylinders, the
+//!    lowest points of balls and of capsules' end caps): what touches the support once the
+//!    object has settled onto it, not what merely lies near the plane (a curved surface near
+//!    its lowest point, a knife's handle rising off the blade's face). A plane fit through
+//!    them is within `rest_tilt_tolerance` of the support's plane. A face tilted off the
+//!    plane by more than the band over its width leaves only its lowest edge or vertex in the
+//!    set, refused by rule 4;
 //! 4. the center of mass projects inside the 2-D convex hull of the contact set by at least
 //!    `rest_com_margin`. Where the contact set is a point or a segment, it must come from round
 //!    parts (balls, capsules: a point contact, a capsule on its side) and the center of mass
@@ -99,8 +103,10 @@ pub(crate) fn rest_error(
         } else if lowest > cfg.rest_height_tolerance {
             Some(format!("its lowest point is {:.1} mm above support `{name}`", lowest * 1e3))
         } else {
-            let contact: Vec<Candidate> =
-                points.into_iter().filter(|k| k.point.z <= cfg.rest_height_tolerance).collect();
+            let contact: Vec<Candidate> = points
+                .into_iter()
+                .filter(|k| k.point.z <= lowest + cfg.rest_contact_band)
+                .collect();
             contact_error(&contact, &Point2::new(c.x, c.y), cfg).map(|r| format!("{r} on `{name}`"))
         };
         match reason {

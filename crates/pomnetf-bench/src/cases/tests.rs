@@ -186,3 +186,49 @@ fn an_object_held_nowhere_is_given_up_and_the_others_fill_the_cases() {
     let mut none = |_: usize, _: &Pose| false;
     assert!(crossing_queries(&scene, &objects, &AlwaysReachable, 3, 5, &cfg, &mut none).is_empty());
 }
+
+/// The placement model and the oracle's rest rule (its own contact points, center of mass and
+/// fit) agree on every built-in object: every rest the planner or the case generator can make
+/// (seeded draws, a pose in the air put down, the rests over a point) passes the oracle. The
+/// objects whose near-contacts are curved (the ellipsoid fruit, the screwdrivers) or rise off
+/// a face (the knife's pitched handle, the spoon) are the ones that once disagreed.
+#[test]
+fn every_rest_of_every_built_in_object_passes_the_oracle() {
+    let oracle = pomnetf_oracle::OracleConfig::default();
+    let objects = pomnetf_geometry::object::builtin_objects(None).unwrap();
+    assert_eq!(objects.len(), 50);
+    let yaws = [0.0, FRAC_PI_2, std::f64::consts::PI, -FRAC_PI_2];
+    for scene_name in ["tabletop", "cabinet"] {
+        let scene = Scene::builtin(scene_name).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for object in &objects {
+            let rests = Rests::new(object, &RestConfig::default()).unwrap();
+            let mut poses: Vec<Pose> =
+                rests.sample(&scene, object, 8, &mut rng).iter().map(|p| p.pose).collect();
+            assert!(!poses.is_empty(), "{}: no rest in {scene_name}", object.name);
+            for _ in 0..16 {
+                let air = Pose::new(
+                    rng.random_range(0.25..0.75),
+                    rng.random_range(-0.4..0.4),
+                    0.6,
+                    rng.random_range(-3.1..3.1),
+                    rng.random_range(-1.5..1.5),
+                    rng.random_range(-3.1..3.1),
+                );
+                poses.extend(rests.nearest(&scene, object, &air).map(|p| p.pose));
+                let over = pomnetf_geometry::math::Point3::new(air.x, air.y, 0.6);
+                poses.extend(
+                    rests.rests_over(&scene, object, &over, 6, &yaws).iter().map(|p| p.pose),
+                );
+            }
+            for pose in &poses {
+                if let Err(why) = pomnetf_oracle::check_rest(&scene, object, pose, &oracle) {
+                    panic!(
+                        "{} in {scene_name} at {pose:?}: ours rests, the oracle: {why}",
+                        object.name
+                    );
+                }
+            }
+        }
+    }
+}

@@ -50,11 +50,18 @@ fn a_box_on_its_side_rests_but_tilted_or_on_an_edge_it_does_not() {
     let e = sugar.extents();
     // On its side: roll a quarter turn, the y extent becomes the height.
     check(&sugar, Pose::new(0.5, 0.15, e.y / 2.0, FRAC_PI_2, 0.0, 0.0), Ok(()));
-    // Tilted by 0.03 rad about x, its lowest corner on the table: part of the bottom face is
-    // within 3 mm of the table, tilted beyond the tolerance.
-    let tilt = 0.03;
+    // Tilted by 0.03 rad about x, its lowest edge on the table: the bottom face's far edge is
+    // 2.7 mm up, out of the contact band, so the box stands on its edge. Tilted by 0.004 rad
+    // (0.4 mm) the whole face is in the band: it settles onto it.
     let lowest = |roll: f64| (e.z / 2.0) * roll.cos() + (e.y / 2.0) * roll.sin();
-    check(&sugar, Pose::new(0.5, 0.15, lowest(tilt), tilt, 0.0, 0.0), Err("tilted by 0.030 rad"));
+    check(&sugar, Pose::new(0.5, 0.15, lowest(0.03), 0.03, 0.0, 0.0), Err("edge or a vertex"));
+    check(&sugar, Pose::new(0.5, 0.15, lowest(0.004), 0.004, 0.0, 0.0), Ok(()));
+    // A 1 cm cube tilted by 0.04 rad: its bottom face rises 0.4 mm, all of it in the band, at
+    // an angle beyond the tolerance.
+    let parts = vec![(Isometry3::identity(), SharedShape::cuboid(0.005, 0.005, 0.005))];
+    let cube = Object::from_parts("cube", PathBuf::from("test:cube"), parts, None).unwrap();
+    let low = 0.005 * 0.04f64.cos() + 0.005 * 0.04f64.sin();
+    check(&cube, Pose::new(0.5, 0.15, low, 0.04, 0.0, 0.0), Err("tilted by 0.040 rad"));
     // On an edge: 45 degrees about x.
     let roll = std::f64::consts::FRAC_PI_4;
     check(&sugar, Pose::new(0.5, 0.15, lowest(roll), roll, 0.0, 0.0), Err("edge or a vertex"));
