@@ -29,11 +29,12 @@
 //! around cylinders' rims, the lowest points of balls and capsules' caps: the exact contacts of
 //! those shapes). A face is a resting face only when a plane fitted through its contact set is
 //! within [`RestConfig::contact_tilt_tolerance`] of it (the object lies on the face, not on a
-//! few points rising off it), and a curved face only when its center of mass also projects
-//! inside the contact set's polygon by [`RestConfig::curved_com_margin`] (within
-//! `contact_band` of a point or line contact of round parts): a facet of a tessellated curved
-//! surface only approximates where the true surface touches, and off the surface's lowest roll
-//! the object would roll on.
+//! few points rising off it), and when its center of mass also projects inside the contact
+//! set's polygon by [`RestConfig::curved_com_margin`] (a flat face: by its own margin where
+//! that is more; within `contact_band` of a point or line contact of round parts): a facet of
+//! a tessellated curved surface only approximates where the true surface touches, and off the
+//! surface's lowest roll the object would roll on; the merged facets of a large face of a
+//! finely meshed body may rise off its plane, out of the contact.
 //!
 //! Round objects: an object with no flat resting face (a ball, a screwdriver of cylinders and
 //! capsules) rests on its curved surface instead: its resting faces are then the curved facets of
@@ -95,9 +96,9 @@ pub struct RestConfig {
     /// Largest angle between a face's plane and the plane fitted through its contact set,
     /// radians. Default: 0.01.
     pub contact_tilt_tolerance: Real,
-    /// How far inside its contact polygon the center of mass must project on a curved face,
-    /// meters (on a point or line contact of round parts it must project within
-    /// `contact_band` of it). Default: 0.0015.
+    /// How far inside its contact polygon the center of mass must project, meters (on a flat
+    /// face, by the face's own margin where that is more; on a point or line contact of round
+    /// parts, within `contact_band` of it). Default: 0.0015.
     pub curved_com_margin: Real,
     /// The center of mass's projection lies at least this far inside the support's rectangle,
     /// meters. Default: 0.005.
@@ -313,8 +314,14 @@ impl Rests {
         // the facet only approximates where the surface touches) the center of mass over it.
         let settled = |face: &RestingFace, frame: &FaceFrame| {
             let contact = contact_set(&parts, face, frame, &com, cfg);
-            contact.tilt <= cfg.contact_tilt_tolerance
-                && (face.flat || contact.holds(cfg.curved_com_margin, cfg.contact_band))
+            // A flat face's merged facets may rise off its plane beyond the band (a large face
+            // of a finely meshed body): its margin is the contact polygon's too.
+            let margin = if face.flat {
+                required(face).max(cfg.curved_com_margin)
+            } else {
+                cfg.curved_com_margin
+            };
+            contact.tilt <= cfg.contact_tilt_tolerance && contact.holds(margin, cfg.contact_band)
         };
         let mut chosen: Vec<(RestingFace, FaceFrame)> = candidates
             .iter()

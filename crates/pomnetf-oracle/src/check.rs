@@ -39,13 +39,13 @@
 
 use std::collections::BTreeMap;
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Point3};
 use pomnetf_geometry::{Object, Scene};
 use serde::{Deserialize, Serialize};
 
 use crate::collide::{Placed, object_pieces, obstacle_pieces, penetration};
 use crate::plan_json::{PlanJson, PoseArray, SegmentJson, isometry};
-use crate::rest::rest_error;
+use crate::rest::{center_of_mass, rest_error};
 use crate::robot::OracleRobot;
 
 /// Settings of the oracle; every default is documented.
@@ -257,6 +257,7 @@ pub fn check_plan_report(
         obstacles: obstacle_pieces(scene),
         obstacle_names: scene.obstacles().iter().map(|o| o.name.clone()).collect(),
         parts: object_pieces(object),
+        com: center_of_mass(object),
         scene,
         cfg,
         report: Report::default(),
@@ -303,6 +304,8 @@ struct Checker<'a> {
     obstacles: Vec<(usize, Placed)>,
     obstacle_names: Vec<String>,
     parts: Vec<Placed>,
+    /// The object's center of mass, object frame.
+    com: Point3<f64>,
     scene: &'a Scene,
     cfg: &'a OracleConfig,
     report: Report,
@@ -516,7 +519,7 @@ impl Checker<'_> {
         // along the first or the last pair of waypoints.
         let n = segment.joint_path.len();
         let rests = |pose: &PoseArray| {
-            rest_error(self.scene, &self.parts, &isometry(pose), self.cfg).is_none()
+            rest_error(self.scene, &self.parts, &self.com, &isometry(pose), self.cfg).is_none()
         };
         let lift = if rests(&segment.object_path[0]) { 1 } else { 0 };
         let set_down = if rests(&segment.object_path[n - 1]) { n.saturating_sub(2) } else { n };
@@ -535,7 +538,8 @@ impl Checker<'_> {
     ) {
         let world_from_obj = isometry(&r.pose);
         if self.cfg.rest_rule
-            && let Some(why) = rest_error(self.scene, &self.parts, &world_from_obj, self.cfg)
+            && let Some(why) =
+                rest_error(self.scene, &self.parts, &self.com, &world_from_obj, self.cfg)
         {
             self.violation(
                 Place::Regrasp(k),

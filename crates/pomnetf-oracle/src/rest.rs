@@ -1,10 +1,11 @@
-//! The rest rule, computed from the object's convex parts and the scene's supports alone.
+//! The rest rule, computed from the object's convex parts, its surface mesh (for the center of
+//! mass) and the scene's supports alone.
 //!
 //! An object rests at a pose when, over some support of the scene (a rectangle whose frame's
 //! z axis is its normal):
 //!
-//! 1. its center of mass (the volume-weighted centroid of its convex parts) projects into the
-//!    support's rectangle;
+//! 1. its center of mass ([`center_of_mass`]: the volume centroid of its closed surface mesh,
+//!    else of its convex parts) projects into the support's rectangle;
 //! 2. its lowest point lies within `[-contact_tolerance, rest_height_tolerance]` of the
 //!    support's plane;
 //! 3. its *contact set*, the points of its parts within `rest_contact_band` of its lowest
@@ -44,12 +45,42 @@ pub fn check_rest(
     cfg: &OracleConfig,
 ) -> Result<(), String> {
     let p = [pose.x, pose.y, pose.z, pose.roll, pose.pitch, pose.yaw];
-    rest_error(scene, &object_pieces(object), &isometry(&p), cfg).map_or(Ok(()), Err)
+    let com = center_of_mass(object);
+    rest_error(scene, &object_pieces(object), &com, &isometry(&p), cfg).map_or(Ok(()), Err)
 }
 
-/// The volume-weighted centroid of the object's convex parts, object frame.
+/// The center of mass for uniform density, object frame: the volume centroid of the object's
+/// surface mesh where that is one closed surface (an object read from a mesh file, or of one
+/// part: the real body, not its convex hull), else the volume-weighted centroid of its convex
+/// parts (an object built of overlapping parts), the rule `pomnetf_geometry` documents.
 pub fn center_of_mass(object: &Object) -> Point3<f64> {
+    let surface = object.surface();
+    let part_built = object.parts().len() > 1 && surface.group_starts.len() == object.parts().len();
+    if !part_built && let Some(c) = mesh_centroid(&surface.vertices, &surface.indices) {
+        return c;
+    }
     center_of(&object_pieces(object))
+}
+
+/// The volume centroid of a closed triangle mesh (the divergence theorem over the tetrahedra
+/// the triangles span with the bounding box's center), `None` when it encloses no volume.
+fn mesh_centroid(vertices: &[Point3<f64>], triangles: &[[u32; 3]]) -> Option<Point3<f64>> {
+    let (mut lo, mut hi) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
+    for v in vertices {
+        lo = lo.inf(&v.coords);
+        hi = hi.sup(&v.coords);
+    }
+    let center = (lo + hi) / 2.0;
+    let (mut volume, mut moment) = (0.0, Vector3::zeros());
+    for t in triangles {
+        let [a, b, c] = t.map(|i| vertices[i as usize].coords - center);
+        let v = a.cross(&b).dot(&c) / 6.0;
+        volume += v;
+        moment += (a + b + c) * v / 4.0;
+    }
+    let size = (hi - lo).max();
+    (size.is_finite() && volume.abs() > 1e-9 * size.powi(3))
+        .then(|| Point3::from(center + moment / volume))
 }
 
 fn center_of(parts: &[Placed]) -> Point3<f64> {
@@ -75,13 +106,14 @@ struct Candidate {
 pub(crate) fn rest_error(
     scene: &Scene,
     parts: &[Placed],
+    com: &Point3<f64>,
     world_from_obj: &Isometry3<f64>,
     cfg: &OracleConfig,
 ) -> Option<String> {
     if scene.supports.is_empty() {
         return Some(format!("scene `{}` has no supports", scene.name));
     }
-    let com = world_from_obj * center_of(parts);
+    let com = world_from_obj * com;
     // (|height| of the lowest point, reason) of the supports under the center of mass.
     let mut reasons: Vec<(f64, String)> = Vec::new();
     for support in &scene.supports {

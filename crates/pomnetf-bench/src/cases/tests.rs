@@ -187,48 +187,74 @@ fn an_object_held_nowhere_is_given_up_and_the_others_fill_the_cases() {
     assert!(crossing_queries(&scene, &objects, &AlwaysReachable, 3, 5, &cfg, &mut none).is_empty());
 }
 
-/// The placement model and the oracle's rest rule (its own contact points, center of mass and
-/// fit) agree on every built-in object: every rest the planner or the case generator can make
-/// (seeded draws, a pose in the air put down, the rests over a point) passes the oracle. The
-/// objects whose near-contacts are curved (the ellipsoid fruit, the screwdrivers) or rise off
-/// a face (the knife's pitched handle, the spoon) are the ones that once disagreed.
+/// Every rest the planner or the case generator can make of `object` in `scene` (seeded
+/// draws, poses in the air put down, the rests over a point) passes the oracle's rest rule
+/// (its own contact points, center of mass and fit).
+fn assert_rests_pass_the_oracle(scene: &Scene, object: &Object, rng: &mut ChaCha8Rng) {
+    let oracle = pomnetf_oracle::OracleConfig::default();
+    let yaws = [0.0, FRAC_PI_2, std::f64::consts::PI, -FRAC_PI_2];
+    let rests = Rests::new(object, &RestConfig::default()).unwrap();
+    let mut poses: Vec<Pose> = rests.sample(scene, object, 8, rng).iter().map(|p| p.pose).collect();
+    assert!(!poses.is_empty(), "{}: no rest in {}", object.name, scene.name);
+    for _ in 0..16 {
+        let air = Pose::new(
+            rng.random_range(0.25..0.75),
+            rng.random_range(-0.4..0.4),
+            0.6,
+            rng.random_range(-3.1..3.1),
+            rng.random_range(-1.5..1.5),
+            rng.random_range(-3.1..3.1),
+        );
+        poses.extend(rests.nearest(scene, object, &air).map(|p| p.pose));
+        let over = pomnetf_geometry::math::Point3::new(air.x, air.y, 0.6);
+        poses.extend(rests.rests_over(scene, object, &over, 6, &yaws).iter().map(|p| p.pose));
+    }
+    for pose in &poses {
+        if let Err(why) = pomnetf_oracle::check_rest(scene, object, pose, &oracle) {
+            panic!("{} in {} at {pose:?}: ours rests, the oracle: {why}", object.name, scene.name);
+        }
+    }
+}
+
+/// The placement model and the oracle agree on every built-in object. The objects whose
+/// near-contacts are curved (the ellipsoid fruit, the screwdrivers) or rise off a face (the
+/// knife's pitched handle, the spoon) are the ones that once disagreed.
 #[test]
 fn every_rest_of_every_built_in_object_passes_the_oracle() {
-    let oracle = pomnetf_oracle::OracleConfig::default();
     let objects = pomnetf_geometry::object::builtin_objects(None).unwrap();
     assert_eq!(objects.len(), 50);
-    let yaws = [0.0, FRAC_PI_2, std::f64::consts::PI, -FRAC_PI_2];
     for scene_name in ["tabletop", "cabinet"] {
         let scene = Scene::builtin(scene_name).unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         for object in &objects {
-            let rests = Rests::new(object, &RestConfig::default()).unwrap();
-            let mut poses: Vec<Pose> =
-                rests.sample(&scene, object, 8, &mut rng).iter().map(|p| p.pose).collect();
-            assert!(!poses.is_empty(), "{}: no rest in {scene_name}", object.name);
-            for _ in 0..16 {
-                let air = Pose::new(
-                    rng.random_range(0.25..0.75),
-                    rng.random_range(-0.4..0.4),
-                    0.6,
-                    rng.random_range(-3.1..3.1),
-                    rng.random_range(-1.5..1.5),
-                    rng.random_range(-3.1..3.1),
-                );
-                poses.extend(rests.nearest(&scene, object, &air).map(|p| p.pose));
-                let over = pomnetf_geometry::math::Point3::new(air.x, air.y, 0.6);
-                poses.extend(
-                    rests.rests_over(&scene, object, &over, 6, &yaws).iter().map(|p| p.pose),
-                );
-            }
-            for pose in &poses {
-                if let Err(why) = pomnetf_oracle::check_rest(&scene, object, pose, &oracle) {
-                    panic!(
-                        "{} in {scene_name} at {pose:?}: ours rests, the oracle: {why}",
-                        object.name
-                    );
-                }
-            }
+            assert_rests_pass_the_oracle(&scene, object, &mut rng);
         }
+    }
+}
+
+/// The same on the real YCB meshes of `../shared/assets/ycb` (this test needs ../shared; it
+/// skips loudly without it), read as the benchmark reads `--objects-dir`: the fruit and balls
+/// tessellated finely, the clamps and the Duplo brick whose center of mass (of the real, not
+/// convex, body) lies far from their hull's.
+#[test]
+fn every_rest_of_the_ycb_meshes_passes_the_oracle() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/ycb");
+    if !dir.join("DETAILS.tsv").exists() {
+        eprintln!("SKIPPED: {} not found; this test needs ../shared", dir.display());
+        return;
+    }
+    let mut paths: Vec<std::path::PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "obj"))
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 50, "{} meshes in {}", paths.len(), dir.display());
+    let scene = Scene::builtin("cabinet").unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    for path in &paths {
+        let model = pomnetf_geometry::CollisionModel::ConvexHull;
+        let object = Object::from_mesh_file(path, &model).unwrap();
+        assert_rests_pass_the_oracle(&scene, &object, &mut rng);
     }
 }
