@@ -380,3 +380,26 @@ fn a_step_budget_gives_the_same_weights_twice() {
     });
     assert!(first == second, "two runs of the same step budget gave different weights");
 }
+
+/// The same at the default model's sizes (the benchmark's fields), whose matrix products are
+/// large enough to run on several threads: three runs, the same bytes.
+#[test]
+fn the_default_model_trains_to_the_same_weights_every_time() {
+    let scene = empty_scene();
+    let data = dataset(&scene, 2000);
+    let cfg = TrainConfig {
+        steps: 20,
+        max_seconds: f64::INFINITY,
+        checkpoint_every: 100,
+        ..TrainConfig::default()
+    };
+    let weights = || {
+        let dir = tempfile::tempdir().unwrap();
+        train(&scene, &data, &cfg, dir.path(), false, false).unwrap();
+        std::fs::read(dir.path().join(checkpoint::WEIGHTS_FILE)).unwrap()
+    };
+    let first = weights();
+    for _ in 0..2 {
+        assert!(weights() == first, "the default model trained to other weights");
+    }
+}
