@@ -912,22 +912,10 @@ fn push_hull_points(
 ) {
     let n = segments.max(8);
     match shape.as_typed_shape() {
-        TypedShape::Cuboid(c) => {
-            let h = c.half_extents;
-            for k in 0..8 {
-                let s = |i: usize| if k >> i & 1 == 1 { 1.0 } else { -1.0 };
-                out.push(iso * Point3::new(s(0) * h.x, s(1) * h.y, s(2) * h.z));
-            }
-        }
+        TypedShape::Cuboid(c) => out.extend(cuboid_corners(&c.half_extents).map(|p| iso * p)),
         TypedShape::ConvexPolyhedron(p) => out.extend(p.points().iter().map(|v| iso * v)),
         TypedShape::Cylinder(c) => {
-            // parry's cylinders have their axis along y.
-            for k in 0..n {
-                let a = TAU * k as Real / n as Real;
-                let (x, z) = (c.radius * a.cos(), c.radius * a.sin());
-                out.push(iso * Point3::new(x, -c.half_height, z));
-                out.push(iso * Point3::new(x, c.half_height, z));
-            }
+            out.extend(cylinder_rims(c.radius, c.half_height, n).map(|p| iso * p));
         }
         TypedShape::Ball(b) => {
             push_sphere(iso, &Point3::origin(), &Vector3::z(), b.radius, n, [0.0, PI], out)
@@ -1061,20 +1049,12 @@ fn push_contact_points(
     let local_down = iso.inverse_transform_vector(down);
     match shape.as_typed_shape() {
         TypedShape::Cuboid(c) => {
-            let h = c.half_extents;
-            for k in 0..8 {
-                let s = |i: usize| if k >> i & 1 == 1 { 1.0 } else { -1.0 };
-                out.push((iso * Point3::new(s(0) * h.x, s(1) * h.y, s(2) * h.z), false));
-            }
+            out.extend(cuboid_corners(&c.half_extents).map(|p| (iso * p, false)));
         }
         TypedShape::ConvexPolyhedron(p) => out.extend(p.points().iter().map(|v| (iso * v, false))),
         TypedShape::Cylinder(c) => {
-            for k in 0..CONTACT_RIM_POINTS {
-                let a = TAU * k as Real / CONTACT_RIM_POINTS as Real;
-                let (x, z) = (c.radius * a.cos(), c.radius * a.sin());
-                out.push((iso * Point3::new(x, -c.half_height, z), false));
-                out.push((iso * Point3::new(x, c.half_height, z), false));
-            }
+            let rims = cylinder_rims(c.radius, c.half_height, CONTACT_RIM_POINTS);
+            out.extend(rims.map(|p| (iso * p, false)));
         }
         TypedShape::Ball(b) => out.push((iso * Point3::from(local_down * b.radius), true)),
         TypedShape::Capsule(c) => {
@@ -1092,6 +1072,24 @@ fn push_contact_points(
             }
         }
     }
+}
+
+/// The eight corners of a box of half extents `h`, its own frame.
+fn cuboid_corners(h: &Vector3<Real>) -> impl Iterator<Item = Point3<Real>> + '_ {
+    (0..8).map(move |k: usize| {
+        let s = |i: usize| if k >> i & 1 == 1 { 1.0 } else { -1.0 };
+        Point3::new(s(0) * h.x, s(1) * h.y, s(2) * h.z)
+    })
+}
+
+/// `n` points around each rim of a cylinder, its own frame (parry's: axis along y), the two
+/// rims' points interleaved.
+fn cylinder_rims(radius: Real, half_height: Real, n: usize) -> impl Iterator<Item = Point3<Real>> {
+    (0..n).flat_map(move |k| {
+        let a = TAU * k as Real / n as Real;
+        let (x, z) = (radius * a.cos(), radius * a.sin());
+        [Point3::new(x, -half_height, z), Point3::new(x, half_height, z)]
+    })
 }
 
 fn polygon_area(hull: &[[Real; 2]]) -> Real {
