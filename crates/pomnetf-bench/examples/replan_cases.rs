@@ -7,7 +7,8 @@
 //! plans with its default settings and the profiles' seed, as the table, or with its own
 //! config TOML in place of the planner config); `REPLAN_CASES=3,8` plans only those cases,
 //! `REPLAN_TIME_LIMIT=20` gives each plan 20 s instead of the profiles' 5 s.
-//! Prints one line per case (solved, time, OManip's counts) and the totals.
+//! Prints one line per case (solved, time, OManip's counts, a digest of the plan's motion) and
+//! the totals.
 
 use std::path::{Path, PathBuf};
 
@@ -127,9 +128,20 @@ fn main() -> anyhow::Result<()> {
             }
             _ => "-".into(),
         };
+        // A fingerprint of the plan's motion (not its timings): the same digest before and after
+        // a change that should not move behaviour means the same plan.
+        let digest = match outcome.plan() {
+            Some(p) => {
+                let motion = serde_json::to_string(&(&p.object_path, &p.segments, &p.regrasps))?;
+                let mut h = std::hash::DefaultHasher::new();
+                std::hash::Hash::hash(&motion, &mut h);
+                format!("{:016x}", std::hash::Hasher::finish(&h))
+            }
+            None => "-".repeat(16),
+        };
         println!(
             "case {i:2} {:20} solved {:5} {t:6.3} s {failure:14} grasps {:4} decouples {:3} \
-             splits {:2} regrasp {:2} screens {:5} carries {}/{} depth {} transits {}/{} path {:.3} s omanip {:.3} s queries {}",
+             splits {:2} regrasp {:2} screens {:5} carries {}/{} depth {} transits {}/{} path {:.3} s omanip {:.3} s queries {} plan {digest}",
             objects[q.object].name,
             outcome.is_solved(),
             o.grasps_tried,
