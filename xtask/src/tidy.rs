@@ -6,6 +6,7 @@ use crate::project_root;
 
 /// Internal dependencies each crate may have (SPEC.md §1, STYLE.md §2).
 const ALLOWED: &[(&str, &[&str])] = &[
+    ("pomnetf-testkit", &[]),
     ("pomnetf-geometry", &[]),
     ("pomnetf-oracle", &["pomnetf-geometry"]),
     ("pomnetf-kinematics", &["pomnetf-geometry"]),
@@ -42,8 +43,10 @@ const ALLOWED: &[(&str, &[&str])] = &[
 ];
 
 /// Crates for tests: under `[dev-dependencies]` only, but in the crates listed with them
-/// (pomnetf-bench checks a run's stored plans with the oracle).
-const TEST_ONLY: &[(&str, &[&str])] = &[("pomnetf-oracle", &["pomnetf-bench"])];
+/// (pomnetf-bench checks a run's stored plans with the oracle). Every crate may have the
+/// test-support crate as a dev-dependency.
+const TEST_ONLY: &[(&str, &[&str])] =
+    &[("pomnetf-oracle", &["pomnetf-bench"]), ("pomnetf-testkit", &[])];
 
 /// Crates that must never see candle (the planner stack builds without the network).
 const NO_CANDLE: &[&str] =
@@ -98,7 +101,9 @@ fn dependency_edges_follow_the_architecture() {
         for section in ["dependencies", "dev-dependencies", "build-dependencies"] {
             let Some(deps) = manifest.get(section).and_then(|d| d.as_table()) else { continue };
             for dep in deps.keys() {
-                if dep.starts_with("pomnetf") {
+                if dep == "pomnetf-testkit" {
+                    assert_eq!(section, "dev-dependencies", "{name}: {dep} is for tests only");
+                } else if dep.starts_with("pomnetf") {
                     assert!(
                         allowed.contains(&dep.as_str()),
                         "{name} may not depend on {dep} (see docs/ARCHITECTURE.md)"

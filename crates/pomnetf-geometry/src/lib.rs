@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+pub mod check;
 pub mod dataset;
 pub mod distance;
 pub mod error;
@@ -11,6 +12,7 @@ pub mod math;
 pub mod object;
 pub mod placement;
 pub mod pose;
+pub mod progress;
 pub mod reach;
 pub mod sample;
 pub mod scene;
