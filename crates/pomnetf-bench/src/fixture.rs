@@ -57,7 +57,8 @@ pub fn dataset_for(
             && matches(&data)
         {
             let bytes = std::fs::read(&other).with_context(|| format!("{}", other.display()))?;
-            dataset::write_atomic(path, &bytes).with_context(|| format!("{}", path.display()))?;
+            pomnetf_geometry::cache::write_atomic(path, &bytes)
+                .with_context(|| format!("{}", path.display()))?;
             return Ok((data, true));
         }
     }

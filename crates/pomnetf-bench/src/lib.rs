@@ -28,5 +28,6 @@ pub mod check_plans;
 pub mod fixture;
 pub mod hotpaths;
 pub mod profile;
+pub mod progress;
 pub mod replay;
 pub mod reproduce;

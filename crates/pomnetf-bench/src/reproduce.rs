@@ -26,7 +26,7 @@ use std::time::Instant;
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use pomnetf_field::checkpoint;
-use pomnetf_geometry::dataset;
+
 use pomnetf_geometry::math::Real;
 use pomnetf_geometry::placement::{RestConfig, Rests};
 use pomnetf_geometry::{Object, Pose, Reachability, Scene};
@@ -373,7 +373,8 @@ pub fn run(opts: &RunOptions) -> anyhow::Result<Results> {
     res.wall_seconds = started.elapsed().as_secs_f64();
     let path = opts.out_dir.join(if opts.train_only { "training.json" } else { "results.json" });
     let text = serde_json::to_string_pretty(&res).expect("results serialize");
-    dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
+    pomnetf_geometry::cache::write_atomic(&path, text.as_bytes())
+        .with_context(|| format!("{}", path.display()))?;
     if !failed_checks.is_empty() {
         let mut lines = Vec::new();
         for m in res.scenes.iter().flat_map(|s| s.methods.iter().map(move |m| (s, m))) {
@@ -490,7 +491,8 @@ fn case_file(
     let text = serde_json::to_string_pretty(&cases).expect("cases serialize");
     std::fs::create_dir_all(path.parent().expect("a folder"))
         .with_context(|| format!("{}", path.display()))?;
-    dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
+    pomnetf_geometry::cache::write_atomic(&path, text.as_bytes())
+        .with_context(|| format!("{}", path.display()))?;
     Ok(cases)
 }
 
@@ -666,7 +668,7 @@ fn run_method(
             if let Some(plan) = outcome.plan() {
                 let file = plan_path(&opts.out_dir, scene, method, i);
                 let text = serde_json::to_string(plan).expect("plans serialize");
-                dataset::write_atomic(&file, text.as_bytes())
+                pomnetf_geometry::cache::write_atomic(&file, text.as_bytes())
                     .with_context(|| format!("{}", file.display()))?;
             }
             bar.inc(1);
@@ -678,7 +680,8 @@ fn run_method(
     std::fs::create_dir_all(path.parent().expect("a folder"))
         .with_context(|| format!("{}", path.display()))?;
     let text = serde_json::to_string(&stored).expect("records serialize");
-    dataset::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}", path.display()))?;
+    pomnetf_geometry::cache::write_atomic(&path, text.as_bytes())
+        .with_context(|| format!("{}", path.display()))?;
     let summary = summarize(&stored.records);
     Ok(MethodResults { method, reused: false, summary, records: stored.records, plan_check: None })
 }

@@ -90,10 +90,10 @@ pub fn save(dir: &Path, varmap: &VarMap, meta: &CheckpointMeta) -> Result<()> {
         .collect::<Result<Vec<_>>>()?;
     let bytes = safetensors::serialize(views, None)
         .map_err(|e| Error::Checkpoint { path: weights_path.clone(), reason: e.to_string() })?;
-    pomnetf_geometry::dataset::write_atomic(&weights_path, &bytes).map_err(io(&weights_path))?;
+    pomnetf_geometry::cache::write_atomic(&weights_path, &bytes).map_err(io(&weights_path))?;
     let meta_path = dir.join(META_FILE);
     let text = toml::to_string(meta).expect("checkpoint metadata serializes");
-    pomnetf_geometry::dataset::write_atomic(&meta_path, text.as_bytes()).map_err(io(&meta_path))?;
+    pomnetf_geometry::cache::write_atomic(&meta_path, text.as_bytes()).map_err(io(&meta_path))?;
     Ok(())
 }
 

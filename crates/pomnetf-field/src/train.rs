@@ -469,7 +469,7 @@ fn save_all(dir: &Path, varmap: &VarMap, meta: &CheckpointMeta, log: &[LogRow]) 
         ));
     }
     let path = dir.join("loss.csv");
-    pomnetf_geometry::dataset::write_atomic(&path, csv.as_bytes())
+    pomnetf_geometry::cache::write_atomic(&path, csv.as_bytes())
         .map_err(|source| Error::Io { path, source })
 }
 

@@ -6,7 +6,6 @@
 //!   (a temporary file in the same folder, synced, then renamed).
 
 use std::collections::HashMap;
-use std::io::Write;
 use std::path::Path;
 
 use indicatif::{ProgressBar, ProgressStyle};
@@ -276,32 +275,7 @@ pub fn write(path: &Path, dataset: &Dataset) -> Result<()> {
     let metadata = HashMap::from([(HEADER_KEY.to_string(), header)]);
     let bytes = safetensors::serialize(views, Some(metadata))
         .map_err(|e| Error::Dataset { path: path.to_path_buf(), reason: e.to_string() })?;
-    write_atomic(path, &bytes).map_err(io)
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same folder, synced and renamed, so
-/// that `path` holds either the old or the new content, never a partial one.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    std::fs::create_dir_all(dir)?;
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
-    tmp.write_all(bytes)?;
-    // The temporary file is private (0600); the result is an ordinary data file.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        tmp.as_file().set_permissions(std::fs::Permissions::from_mode(0o644))?;
-    }
-    tmp.as_file().sync_all()?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    // Sync the folder too, so that the rename itself survives a crash.
-    if let Ok(folder) = std::fs::File::open(dir) {
-        let _ = folder.sync_all();
-    }
-    Ok(())
+    crate::cache::write_atomic(path, &bytes).map_err(io)
 }
 
 /// Reads a dataset written by [`write`].

@@ -267,7 +267,7 @@ impl ReachMap {
         serde_json::to_writer(&mut bytes, &header).expect("the header serializes");
         bytes.push(b'\n');
         bytes.extend_from_slice(&self.values);
-        pomnetf_geometry::dataset::write_atomic(path, &bytes)
+        pomnetf_geometry::cache::write_atomic(path, &bytes)
             .map_err(|source| Error::Io { path: path.to_path_buf(), source })
     }
 

@@ -5,7 +5,7 @@ use std::path::Path;
 use anyhow::{Context, bail};
 use pomnetf_field::eval::FieldEvaluator;
 use pomnetf_field::train::{TrainConfig, Variant, train};
-use pomnetf_geometry::dataset::{self, DatasetConfig};
+use pomnetf_geometry::dataset::DatasetConfig;
 use pomnetf_geometry::sample::PairSamplerConfig;
 use pomnetf_geometry::{Object, Pose, Reachability, Scene, TimeField};
 use serde::Deserialize;
@@ -104,7 +104,7 @@ pub(crate) fn run_train(args: &TrainArgs<'_>) -> anyhow::Result<Value> {
     });
     let report_path = args.out.join("report.json");
     let text = serde_json::to_string_pretty(&summary).expect("JSON values serialize");
-    dataset::write_atomic(&report_path, text.as_bytes())
+    pomnetf_geometry::cache::write_atomic(&report_path, text.as_bytes())
         .with_context(|| format!("{}", report_path.display()))?;
     Ok(summary)
 }

@@ -126,7 +126,7 @@ pub(super) fn load_or_sample(
         grasps: grasps.iter().map(GraspRecord::of).collect(),
     };
     let bytes = serde_json::to_vec(&file).expect("finite numbers serialize");
-    pomnetf_geometry::dataset::write_atomic(&path, &bytes)
+    pomnetf_geometry::cache::write_atomic(&path, &bytes)
         .map_err(|source| Error::Io { path: path.clone(), source })?;
     Ok(CachedGrasps { grasps, path, status })
 }
