@@ -1,14 +1,9 @@
-//! The end both sampling baselines share once their tree has an object path: OManip along it,
-//! decouple's halves planned by the same tree within the call's budgets of tree iterations and
-//! clearance queries, then the planner's tail (smoothing, validation).
-
-use std::time::{Duration, Instant};
+//! Decouple's halves of both sampling baselines: each half planned by the same tree as the
+//! whole path, within the call's budgets of tree iterations and clearance queries
+//! ([`TreeHalves`], the baselines' [`HalfPaths`] for [`pomnetf_plan::PlanCall::carry`]).
 
 use pomnetf_geometry::Pose;
-use pomnetf_plan::{
-    Budget, FailureReason, OManipConfig, OManipOutcome, PlanOutcome, PlanStats, PlanTail, Problem,
-    Result, omanip,
-};
+use pomnetf_plan::{Budget, FailureReason, HalfPaths, PlanStats};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -16,7 +11,7 @@ use crate::space::ObjectSpace;
 
 /// The trees' budgets of one call.
 pub(crate) struct TreeBudget {
-    /// The seed the halves' seeds derive from ([`crate::rrt_connect::derived_seed`]).
+    /// The seed the halves' seeds derive from ([`derived_seed`]).
     pub seed: u64,
     /// Iterations of one tree.
     pub per_tree: usize,
@@ -50,67 +45,65 @@ impl Half {
     }
 }
 
-/// OManip along `poses` (from the problem's start to its goal), each half of a decouple planned
-/// by `half(a, b, max_iterations, rng)` (its path when the tree joined `a` and `b`, and the
-/// iterations it made) while `budget` lasts; the halves' time is counted into `flow_s` beside
-/// `top_path`. A call without an arm motion after the budget ran out fails with
-/// [`FailureReason::WorkBudget`]: the budget decided it.
-#[allow(clippy::too_many_arguments, reason = "the planner's state at that point, each used")]
-pub(crate) fn omanip_with_tree_halves(
-    problem: &Problem<'_>,
-    tail: &PlanTail<'_>,
-    mut stats: PlanStats,
-    poses: &[Pose],
-    cfg: &OManipConfig,
-    deadline: Instant,
-    mut budget: TreeBudget,
-    top_path: Duration,
-    mut half: impl FnMut(&Pose, &Pose, usize, &mut ChaCha8Rng) -> Half,
-) -> Result<PlanOutcome> {
-    let omanip_started = Instant::now();
-    let mut half_paths = Duration::ZERO;
-    let mut halves = 0u64;
-    // The budget that ran out first, once one has.
-    let mut spent: Option<(Budget, usize)> = None;
-    let mut queries = stats.clearance_queries;
-    let mut replan = |a: &Pose, b: &Pose| {
+/// Decouple's halves by `half(a, b, max_iterations, rng)` (its path when the tree joined `a`
+/// and `b`, and the iterations it made) while the call's budget lasts, each half's tree seeded
+/// from the call's seed and its index. A call without an arm motion after the budget ran out
+/// fails with [`FailureReason::WorkBudget`]: the budget decided it.
+pub(crate) struct TreeHalves<F> {
+    budget: TreeBudget,
+    half: F,
+    /// Halves planned so far.
+    halves: u64,
+    /// The budget that ran out first, once one has.
+    spent: Option<(Budget, usize)>,
+    /// The call's clearance queries so far.
+    queries: usize,
+}
+
+impl<F: FnMut(&Pose, &Pose, usize, &mut ChaCha8Rng) -> Half> TreeHalves<F> {
+    /// The halves of a call whose whole path used `budget.used` iterations and `queries`
+    /// clearance queries.
+    pub(crate) fn new(budget: TreeBudget, queries: usize, half: F) -> TreeHalves<F> {
+        TreeHalves { budget, half, halves: 0, spent: None, queries }
+    }
+}
+
+impl<F: FnMut(&Pose, &Pose, usize, &mut ChaCha8Rng) -> Half> HalfPaths for TreeHalves<F> {
+    fn half(&mut self, a: &Pose, b: &Pose) -> Option<Vec<Pose>> {
+        let budget = &mut self.budget;
         let left = budget.total.saturating_sub(budget.used);
         if left == 0 {
-            spent.get_or_insert((Budget::TreeIterations, budget.total));
+            self.spent.get_or_insert((Budget::TreeIterations, budget.total));
         }
-        if spent.is_some() {
+        if self.spent.is_some() {
             return None;
         }
-        let t = Instant::now();
-        halves += 1;
-        let mut rng =
-            ChaCha8Rng::seed_from_u64(crate::rrt_connect::derived_seed(budget.seed, halves));
-        let h = half(a, b, budget.per_tree.min(left), &mut rng);
+        self.halves += 1;
+        let mut rng = ChaCha8Rng::seed_from_u64(derived_seed(budget.seed, self.halves));
+        let h = (self.half)(a, b, budget.per_tree.min(left), &mut rng);
         budget.used += h.iterations;
-        queries = h.queries;
+        self.queries = h.queries;
         if h.spent {
-            spent = Some((Budget::ClearanceQueries, budget.queries));
+            self.spent = Some((Budget::ClearanceQueries, budget.queries));
         }
-        half_paths += t.elapsed();
         h.path
-    };
-    let outcome = omanip(problem, poses, &mut replan, cfg, deadline)?;
-    stats.clearance_queries = queries;
-    stats.timings.flow_s = (top_path + half_paths).as_secs_f64();
-    stats.timings.omanip_s = omanip_started.elapsed().saturating_sub(half_paths).as_secs_f64();
-    match outcome {
-        OManipOutcome::Solved(solution) => {
-            stats.omanip = solution.stats;
-            Ok(tail.finish(problem, solution.segments, solution.regrasps, stats))
-        }
-        OManipOutcome::Failed(mut f) => {
-            stats.omanip = f.stats;
-            if let Some((budget, limit)) = spent
-                && matches!(f.reason, FailureReason::NoArmMotion { .. })
-            {
-                f.reason = FailureReason::WorkBudget { budget, limit };
+    }
+
+    fn count(&self, stats: &mut PlanStats) {
+        stats.clearance_queries = self.queries;
+    }
+
+    fn failure(&self, reason: FailureReason) -> FailureReason {
+        match (self.spent, reason) {
+            (Some((budget, limit)), FailureReason::NoArmMotion { .. }) => {
+                FailureReason::WorkBudget { budget, limit }
             }
-            Ok(tail.fail(f.reason, stats))
+            (_, reason) => reason,
         }
     }
+}
+
+/// The seed of the `k`-th tree of a call seeded `seed` (the first tree uses `seed` itself).
+pub(crate) fn derived_seed(seed: u64, k: u64) -> u64 {
+    seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15)
 }

@@ -40,20 +40,21 @@
 use std::collections::HashMap;
 use std::time::Instant;
 
+use pomnetf_geometry::check::{self, SettingError};
 use pomnetf_geometry::sample::uniform_pose;
 use pomnetf_geometry::{Pose, Real};
 use pomnetf_plan::{
-    Budget, FailureReason, FlowStats, FlowStop, OManipConfig, PlanOutcome, PlanStats, PlanTail,
-    PlanValidationConfig, Planner, Problem, Result, RmpConfig, deadline_after, lifted_ends, splice,
+    Budget, FailureReason, FlowStats, FlowStop, OManipConfig, PlanCall, PlanOutcome, PlanStats,
+    PlanTail, PlanValidationConfig, Planner, Problem, Result, RmpConfig,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
-use crate::halves::{Half, TreeBudget, omanip_with_tree_halves};
+use crate::halves::{Half, TreeBudget, TreeHalves};
 use crate::navigation::{NavigationConfig, NavigationFunction};
 use crate::nn::PoseTree;
-use crate::rrt_connect::{invalid, shortcut_path};
+use crate::rrt_connect::{check_planner_parts, shortcut_path};
 use crate::space::ObjectSpace;
 
 /// The JIST-based planner: a guided tree over object poses, then OManip.
@@ -138,49 +139,25 @@ impl Default for JistConfig {
 }
 
 impl JistConfig {
-    /// Refuses settings the planner cannot work with.
-    pub fn check(&self) -> Result<()> {
-        let object = &self.validation.object;
-        for (what, value) in [
-            ("navigation.cell", self.navigation.cell),
-            ("navigation.clearance_scale", self.navigation.clearance_scale),
+    /// Refuses settings the planner cannot work with, each named by its dotted path.
+    pub fn check(&self) -> Result<(), SettingError> {
+        self.navigation.check().map_err(|e| e.within("navigation"))?;
+        for (field, value) in [
             ("step", self.step),
             ("rotation_step", self.rotation_step),
             ("lookahead", self.lookahead),
             ("connect_translation", self.connect_translation),
             ("connect_rotation", self.connect_rotation),
-            ("validation.object.max_translation_step", object.max_translation_step),
-            ("validation.object.max_rotation_step", object.max_rotation_step),
         ] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(invalid(what, value, "must be positive"));
-            }
+            check::positive(field, value)?;
         }
-        for (what, value) in [
-            ("explore", self.explore),
-            (
-                "navigation.clearance_weight",
-                self.navigation.clearance_weight / (1.0 + self.navigation.clearance_weight.abs()),
-            ),
-            ("rotation_weight", self.rotation_weight / (1.0 + self.rotation_weight.abs())),
-        ] {
-            if !(0.0..=1.0).contains(&value) {
-                return Err(invalid(what, value, "must be in [0, 1] (a weight: at least 0)"));
-            }
-        }
-        if !(self.safe_clearance.is_finite() && self.safe_clearance >= 0.0) {
-            return Err(invalid("safe_clearance", self.safe_clearance, "must be at least 0"));
-        }
-        for (what, value) in [
-            ("max_iterations", self.max_iterations),
-            ("max_total_iterations", self.max_total_iterations),
-            ("max_clearance_queries", self.max_clearance_queries),
-        ] {
-            if value == 0 {
-                return Err(invalid(what, 0.0, "must be at least 1"));
-            }
-        }
-        self.omanip.check()
+        check::within("explore", self.explore, 0.0, 1.0)?;
+        check::non_negative("rotation_weight", self.rotation_weight)?;
+        check::non_negative("safe_clearance", self.safe_clearance)?;
+        check::at_least("max_iterations", self.max_iterations, 1)?;
+        check::at_least("max_total_iterations", self.max_total_iterations, 1)?;
+        check::at_least("max_clearance_queries", self.max_clearance_queries, 1)?;
+        check_planner_parts(&self.omanip, &self.validation, &self.rmp)
     }
 }
 
@@ -217,26 +194,18 @@ impl Planner for Jist {
 
     fn plan(&self, problem: &Problem<'_>) -> Result<PlanOutcome> {
         let cfg = &self.cfg;
-        let started = Instant::now();
-        let deadline = deadline_after(started, problem.limits().time_s);
-        let tail = PlanTail {
-            name: self.name(),
-            smoothing: cfg.smoothing,
-            rmp: &cfg.rmp,
-            validation: &cfg.validation,
-            started,
-        };
-        if let Some(refused) = tail.refuse(problem) {
+        let tail = PlanTail::now(self.name(), cfg.smoothing, &cfg.rmp, &cfg.validation);
+        let call = PlanCall::new(problem, tail);
+        if let Some(refused) = call.refuse() {
             return Ok(refused);
         }
+        let deadline = call.deadline();
         let mut stats = PlanStats::default();
         let space = ObjectSpace::new(problem, &cfg.validation.object)
             .with_query_budget(cfg.max_clearance_queries);
         let path_started = Instant::now();
-        let (start, goal) = (problem.start(), problem.goal());
-        let [lifted_start, lifted_goal] = lifted_ends(problem, cfg.omanip.lift_height);
-        let (from, to) =
-            (lifted_start.as_ref().unwrap_or(start), lifted_goal.as_ref().unwrap_or(goal));
+        let [from, to] = call.ends(cfg.omanip.lift_height);
+        let (from, to) = (&from, &to);
         let (scene, object) = (problem.scene(), problem.object());
         let grid = NavigationFunction::new(
             scene,
@@ -264,7 +233,7 @@ impl Planner for Jist {
                     limit: cfg.max_clearance_queries,
                 }
             } else if Instant::now() > deadline {
-                FailureReason::TimeLimit { elapsed_s: started.elapsed().as_secs_f64() }
+                FailureReason::TimeLimit { elapsed_s: call.tail().started.elapsed().as_secs_f64() }
             } else if path.iterations >= cfg.max_total_iterations {
                 FailureReason::WorkBudget {
                     budget: Budget::TreeIterations,
@@ -273,7 +242,7 @@ impl Planner for Jist {
             } else {
                 FailureReason::ObjectPath { stop: FlowStop::StepLimit, gap: path.gap }
             };
-            return Ok(tail.fail(reason, stats));
+            return Ok(call.fail(reason, stats));
         }
         shortcut_path(
             &space,
@@ -290,7 +259,6 @@ impl Planner for Jist {
         // Decouple's halves by the same tree, the grid retargeted to each half's goal (cached
         // by the goal's position: halves share their ends).
         let mut navs: HashMap<[u64; 3], NavigationFunction> = HashMap::new();
-        let poses = splice(start, lifted_start.is_some(), path.poses, goal, lifted_goal.is_some());
         let budget = TreeBudget {
             seed: cfg.seed,
             per_tree: cfg.max_iterations,
@@ -299,29 +267,20 @@ impl Planner for Jist {
             queries: cfg.max_clearance_queries,
         };
         stats.clearance_queries = space.queries();
-        omanip_with_tree_halves(
-            problem,
-            &tail,
-            stats,
-            &poses,
-            &cfg.omanip,
-            deadline,
-            budget,
-            top_path,
-            |a, b, max, rng| {
-                let key = [b.x, b.y, b.z].map(Real::to_bits);
-                let nav = navs.entry(key).or_insert_with(|| {
-                    grid.retarget(&a.position().into(), &b.position().into(), &cfg.navigation)
-                });
-                let mut half = object_path(&space, nav, a, b, cfg, max, rng, deadline);
-                let path = (!half.poses.is_empty()).then(|| {
-                    let (attempts, safe) = (cfg.shortcut_attempts, cfg.safe_clearance);
-                    shortcut_path(&space, &mut half.poses, attempts, safe, rng, deadline);
-                    half.poses
-                });
-                Half::new(path, half.iterations, &space)
-            },
-        )
+        let mut halves = TreeHalves::new(budget, stats.clearance_queries, |a, b, max, rng| {
+            let key = [b.x, b.y, b.z].map(Real::to_bits);
+            let nav = navs.entry(key).or_insert_with(|| {
+                grid.retarget(&a.position().into(), &b.position().into(), &cfg.navigation)
+            });
+            let mut half = object_path(&space, nav, a, b, cfg, max, rng, deadline);
+            let path = (!half.poses.is_empty()).then(|| {
+                let (attempts, safe) = (cfg.shortcut_attempts, cfg.safe_clearance);
+                shortcut_path(&space, &mut half.poses, attempts, safe, rng, deadline);
+                half.poses
+            });
+            Half::new(path, half.iterations, &space)
+        });
+        call.carry(path.poses, stats, top_path, &cfg.omanip, &mut halves)
     }
 }
 

@@ -33,13 +33,14 @@
 use std::time::Instant;
 
 use nalgebra::{Matrix6, Matrix6xX, Vector6};
+use pomnetf_geometry::check::{self, SettingError};
 use pomnetf_geometry::math::Isometry3;
 use pomnetf_geometry::sample::uniform_pose;
 use pomnetf_geometry::{Pose, Real};
 use pomnetf_kinematics::collision::{CollisionWorkspace, check_q};
 use pomnetf_kinematics::ik::{self, IkWorkspace, TrajectoryOutcome};
 use pomnetf_kinematics::{Attached, IkConfig, PathCheck, check_joint_path, fk_into, jacobian_into};
-use pomnetf_plan::omanip::densify;
+use pomnetf_plan::densify;
 use pomnetf_plan::{
     FailureReason, PlanOutcome, PlanStats, PlanValidationConfig, Planner, Problem, Result,
     RmpConfig, Segment,
@@ -50,9 +51,8 @@ use serde::Deserialize;
 
 use crate::navigation::{NavigationConfig, NavigationFunction};
 use crate::nn::PoseTree;
-use crate::rrt_connect::invalid;
 use crate::space::ObjectSpace;
-use pomnetf_plan::{PlanTail, deadline_after};
+use pomnetf_plan::{PlanCall, PlanTail};
 
 /// The JIST-like planner.
 #[derive(Debug, Clone)]
@@ -131,12 +131,10 @@ impl Default for JistArmConfig {
 }
 
 impl JistArmConfig {
-    /// Refuses settings the planner cannot work with.
-    pub fn check(&self) -> Result<()> {
-        let object = &self.validation.object;
-        for (what, value) in [
-            ("navigation.cell", self.navigation.cell),
-            ("navigation.clearance_scale", self.navigation.clearance_scale),
+    /// Refuses settings the planner cannot work with, each named by its dotted path.
+    pub fn check(&self) -> Result<(), SettingError> {
+        self.navigation.check().map_err(|e| e.within("navigation"))?;
+        for (field, value) in [
             ("step", self.step),
             ("rotation_step", self.rotation_step),
             ("lookahead", self.lookahead),
@@ -144,36 +142,16 @@ impl JistArmConfig {
             ("connect_rotation", self.connect_rotation),
             ("damping", self.damping),
             ("max_joint_step", self.max_joint_step),
-            ("validation.object.max_translation_step", object.max_translation_step),
-            ("validation.object.max_rotation_step", object.max_rotation_step),
-            ("validation.arm.resolution", self.validation.arm.resolution),
         ] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(invalid(what, value, "must be positive"));
-            }
+            check::positive(field, value)?;
         }
-        for (what, value) in [
-            ("explore", self.explore),
-            (
-                "navigation.clearance_weight",
-                self.navigation.clearance_weight / (1.0 + self.navigation.clearance_weight.abs()),
-            ),
-            ("rotation_weight", self.rotation_weight / (1.0 + self.rotation_weight.abs())),
-        ] {
-            if !(0.0..=1.0).contains(&value) {
-                return Err(invalid(what, value, "must be in [0, 1] (a weight: at least 0)"));
-            }
-        }
-        for (what, value) in [
-            ("max_grasps", self.max_grasps),
-            ("max_iterations", self.max_iterations),
-            ("steer_iterations", self.steer_iterations),
-        ] {
-            if value == 0 {
-                return Err(invalid(what, 0.0, "must be at least 1"));
-            }
-        }
-        Ok(())
+        check::within("explore", self.explore, 0.0, 1.0)?;
+        check::non_negative("rotation_weight", self.rotation_weight)?;
+        check::at_least("max_grasps", self.max_grasps, 1)?;
+        check::at_least("max_iterations", self.max_iterations, 1)?;
+        check::at_least("steer_iterations", self.steer_iterations, 1)?;
+        self.validation.check().map_err(|e| e.within("validation"))?;
+        self.rmp.check().map_err(|e| e.within("rmp"))
     }
 }
 
@@ -197,18 +175,12 @@ impl Planner for JistArm {
 
     fn plan(&self, problem: &Problem<'_>) -> Result<PlanOutcome> {
         let cfg = &self.cfg;
-        let started = Instant::now();
-        let deadline = deadline_after(started, problem.limits().time_s);
-        let tail = PlanTail {
-            name: self.name(),
-            smoothing: cfg.smoothing,
-            rmp: &cfg.rmp,
-            validation: &cfg.validation,
-            started,
-        };
-        if let Some(refused) = tail.refuse(problem) {
+        let tail = PlanTail::now(self.name(), cfg.smoothing, &cfg.rmp, &cfg.validation);
+        let call = PlanCall::new(problem, tail);
+        if let Some(refused) = call.refuse() {
             return Ok(refused);
         }
+        let deadline = call.deadline();
         let mut stats = PlanStats::default();
         let (scene, object) = (problem.scene(), problem.object());
         let nav_started = Instant::now();
@@ -257,12 +229,12 @@ impl Planner for JistArm {
         }
         stats.timings.omanip_s = tree_started.elapsed().as_secs_f64();
         match found {
-            Some(segment) => Ok(tail.finish(problem, vec![segment], Vec::new(), stats)),
+            Some(segment) => Ok(call.tail().finish(problem, vec![segment], Vec::new(), stats)),
             None if ctx.timed_out => {
-                let elapsed_s = started.elapsed().as_secs_f64();
-                Ok(tail.fail(FailureReason::TimeLimit { elapsed_s }, stats))
+                let elapsed_s = call.tail().started.elapsed().as_secs_f64();
+                Ok(call.fail(FailureReason::TimeLimit { elapsed_s }, stats))
             }
-            None => Ok(tail.fail(FailureReason::NoArmMotion { max_depth: 0 }, stats)),
+            None => Ok(call.fail(FailureReason::NoArmMotion { max_depth: 0 }, stats)),
         }
     }
 }

@@ -19,6 +19,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use nalgebra::{Point3, Vector3};
+use pomnetf_geometry::check::{self, SettingError};
 use pomnetf_geometry::parry::bounding_volume::Aabb;
 use pomnetf_geometry::parry::query::PointQuery;
 use pomnetf_geometry::{Object, Real, Scene};
@@ -47,6 +48,15 @@ pub struct NavigationFunction {
     /// The neighbour one step nearer the goal (itself at the goal or where unreachable).
     next: Vec<u32>,
     goal: Point3<Real>,
+}
+
+impl NavigationConfig {
+    /// Refuses settings the navigation function cannot work with.
+    pub fn check(&self) -> Result<(), SettingError> {
+        check::positive("cell", self.cell)?;
+        check::positive("clearance_scale", self.clearance_scale)?;
+        check::non_negative("clearance_weight", self.clearance_weight)
+    }
 }
 
 impl Default for NavigationConfig {

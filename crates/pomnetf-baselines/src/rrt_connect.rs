@@ -29,20 +29,21 @@
 
 use std::time::Instant;
 
+use pomnetf_geometry::check::{self, SettingError};
 use pomnetf_geometry::sample::uniform_pose;
 use pomnetf_geometry::{Pose, Real};
 use pomnetf_plan::{
-    Budget, Error, FailureReason, FlowStats, FlowStop, OManipConfig, PlanOutcome, PlanStats,
-    PlanValidationConfig, Planner, Problem, Result, RmpConfig, lifted_ends, splice,
+    Budget, FailureReason, FlowStats, FlowStop, OManipConfig, PlanOutcome, PlanStats,
+    PlanValidationConfig, Planner, Problem, Result, RmpConfig,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
-use crate::halves::{Half, TreeBudget, omanip_with_tree_halves};
+use crate::halves::{Half, TreeBudget, TreeHalves};
 use crate::nn::PoseTree;
 use crate::space::ObjectSpace;
-use pomnetf_plan::{PlanTail, deadline_after};
+use pomnetf_plan::{PlanCall, PlanTail};
 
 /// RRT-Connect over object poses, then OManip, smoothing and the shared validation.
 #[derive(Debug, Clone)]
@@ -140,34 +141,29 @@ impl Default for RrtConnectConfig {
 }
 
 impl RrtConnectConfig {
-    /// Refuses settings the planner cannot work with.
-    pub fn check(&self) -> Result<()> {
-        let object = &self.validation.object;
-        for (what, value) in [
-            ("range", self.range),
-            ("range_rotation", self.range_rotation),
-            ("validation.object.max_translation_step", object.max_translation_step),
-            ("validation.object.max_rotation_step", object.max_rotation_step),
-        ] {
-            positive(what, value)?;
-        }
-        if !(0.0..=1.0).contains(&self.uniform_rotation) {
-            return Err(invalid("uniform_rotation", self.uniform_rotation, "must be in [0, 1]"));
-        }
-        if !(self.safe_clearance.is_finite() && self.safe_clearance >= 0.0) {
-            return Err(invalid("safe_clearance", self.safe_clearance, "must be at least 0"));
-        }
-        if self.max_iterations == 0 {
-            return Err(invalid("max_iterations", 0.0, "must be at least 1"));
-        }
-        if self.max_total_iterations == 0 {
-            return Err(invalid("max_total_iterations", 0.0, "must be at least 1"));
-        }
-        if self.max_clearance_queries == 0 {
-            return Err(invalid("max_clearance_queries", 0.0, "must be at least 1"));
-        }
-        self.omanip.check()
+    /// Refuses settings the planner cannot work with, each named by its dotted path.
+    pub fn check(&self) -> Result<(), SettingError> {
+        check::positive("range", self.range)?;
+        check::positive("range_rotation", self.range_rotation)?;
+        check::within("uniform_rotation", self.uniform_rotation, 0.0, 1.0)?;
+        check::non_negative("safe_clearance", self.safe_clearance)?;
+        check::at_least("max_iterations", self.max_iterations, 1)?;
+        check::at_least("max_total_iterations", self.max_total_iterations, 1)?;
+        check::at_least("max_clearance_queries", self.max_clearance_queries, 1)?;
+        check_planner_parts(&self.omanip, &self.validation, &self.rmp)
     }
+}
+
+/// The parts every baseline's config shares with the field planner's: OManip, the validator,
+/// the smoother.
+pub(crate) fn check_planner_parts(
+    omanip: &OManipConfig,
+    validation: &PlanValidationConfig,
+    rmp: &RmpConfig,
+) -> Result<(), SettingError> {
+    omanip.check().map_err(|e| e.within("omanip"))?;
+    validation.check().map_err(|e| e.within("validation"))?;
+    rmp.check().map_err(|e| e.within("rmp"))
 }
 
 impl RrtConnect {
@@ -190,30 +186,23 @@ impl Planner for RrtConnect {
 
     fn plan(&self, problem: &Problem<'_>) -> Result<PlanOutcome> {
         let cfg = &self.cfg;
-        let started = Instant::now();
-        let deadline = deadline_after(started, problem.limits().time_s);
-        let tail = PlanTail {
-            name: self.name(),
-            smoothing: cfg.smoothing,
-            rmp: &cfg.rmp,
-            validation: &cfg.validation,
-            started,
-        };
-        if let Some(refused) = tail.refuse(problem) {
+        let tail = PlanTail::now(self.name(), cfg.smoothing, &cfg.rmp, &cfg.validation);
+        let call = PlanCall::new(problem, tail);
+        if let Some(refused) = call.refuse() {
             return Ok(refused);
         }
+        let deadline = call.deadline();
         let mut stats = PlanStats::default();
         let space = ObjectSpace::new(problem, &cfg.validation.object)
             .with_query_budget(cfg.max_clearance_queries);
         let path_started = Instant::now();
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
         // The tree joins the poses lifted off the ends that are rests (`pomnetf_plan::rest`).
-        let (start, goal) = (problem.start(), problem.goal());
-        let [lifted_start, lifted_goal] = lifted_ends(problem, cfg.omanip.lift_height);
+        let [from, to] = call.ends(cfg.omanip.lift_height);
         let mut path = object_path_within(
             &space,
-            lifted_start.as_ref().unwrap_or(start),
-            lifted_goal.as_ref().unwrap_or(goal),
+            &from,
+            &to,
             cfg,
             cfg.max_iterations.min(cfg.max_total_iterations),
             &mut rng,
@@ -234,8 +223,8 @@ impl Planner for RrtConnect {
             RrtStop::TimeLimit => {
                 stats.timings.flow_s = path_started.elapsed().as_secs_f64();
                 stats.clearance_queries = space.queries();
-                let elapsed_s = started.elapsed().as_secs_f64();
-                return Ok(tail.fail(FailureReason::TimeLimit { elapsed_s }, stats));
+                let elapsed_s = call.tail().started.elapsed().as_secs_f64();
+                return Ok(call.fail(FailureReason::TimeLimit { elapsed_s }, stats));
             }
             RrtStop::IterationLimit => {
                 stats.timings.flow_s = path_started.elapsed().as_secs_f64();
@@ -253,7 +242,7 @@ impl Planner for RrtConnect {
                 } else {
                     FailureReason::ObjectPath { stop, gap: path.gap }
                 };
-                return Ok(tail.fail(reason, stats));
+                return Ok(call.fail(reason, stats));
             }
         }
         shortcut(&space, &mut path.poses, cfg, &mut rng, deadline);
@@ -262,7 +251,6 @@ impl Planner for RrtConnect {
         }
         let top_path = path_started.elapsed();
         // Decouple's halves by RRT-Connect as well, timed into flow_s.
-        let poses = splice(start, lifted_start.is_some(), path.poses, goal, lifted_goal.is_some());
         let budget = TreeBudget {
             seed: cfg.seed,
             per_tree: cfg.max_iterations,
@@ -271,24 +259,15 @@ impl Planner for RrtConnect {
             queries: cfg.max_clearance_queries,
         };
         stats.clearance_queries = space.queries();
-        omanip_with_tree_halves(
-            problem,
-            &tail,
-            stats,
-            &poses,
-            &cfg.omanip,
-            deadline,
-            budget,
-            top_path,
-            |a, b, max, rng| {
-                let mut half = object_path_within(&space, a, b, cfg, max, rng, deadline);
-                let path = (half.stop == RrtStop::Connected).then(|| {
-                    shortcut(&space, &mut half.poses, cfg, rng, deadline);
-                    half.poses
-                });
-                Half::new(path, half.iterations, &space)
-            },
-        )
+        let mut halves = TreeHalves::new(budget, stats.clearance_queries, |a, b, max, rng| {
+            let mut half = object_path_within(&space, a, b, cfg, max, rng, deadline);
+            let path = (half.stop == RrtStop::Connected).then(|| {
+                shortcut(&space, &mut half.poses, cfg, rng, deadline);
+                half.poses
+            });
+            Half::new(path, half.iterations, &space)
+        });
+        call.carry(path.poses, stats, top_path, &cfg.omanip, &mut halves)
     }
 }
 
@@ -544,23 +523,6 @@ fn sample(
     }
     let on_arc = start.interpolate(goal, rng.random());
     Pose { x: uniform.x, y: uniform.y, z: uniform.z, ..on_arc }
-}
-
-/// The seed of the `k`-th derived run (decouple's halves).
-pub(crate) fn derived_seed(seed: u64, k: u64) -> u64 {
-    seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15)
-}
-
-fn positive(what: &str, value: Real) -> Result<()> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(what, value, "must be positive"))
-    }
-}
-
-pub(crate) fn invalid(what: &str, value: Real, reason: &'static str) -> Error {
-    Error::InvalidValue { what: what.to_string(), value, reason }
 }
 
 #[cfg(test)]

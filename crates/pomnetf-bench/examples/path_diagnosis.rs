@@ -20,7 +20,7 @@ use pomnetf_bench::reproduce::{CaseFile, CaseRecord, results_path};
 use pomnetf_geometry::{Object, Pose, Real, Scene};
 use pomnetf_kinematics::reach::{ReachConfig, ReachMap};
 use pomnetf_kinematics::{IkConfig, Robot};
-use pomnetf_plan::omanip::densify;
+use pomnetf_plan::densify;
 use pomnetf_plan::{
     FlowConfig, HoldConfig, Problem, hold_at, lifted_ends, object_path_within, splice,
 };

@@ -3,6 +3,7 @@
 //! not an error: it is a [`PlanOutcome::Failed`](crate::PlanOutcome::Failed) with a reason.
 
 use pomnetf_geometry::Real;
+use pomnetf_geometry::check::SettingError;
 use serde::{Deserialize, Serialize};
 
 /// Result with this crate's [`Error`].
@@ -32,6 +33,10 @@ pub enum Error {
         /// Why it is refused.
         reason: &'static str,
     },
+    /// A setting of a planner's config out of its range, named by its dotted path
+    /// (`omanip.transit.extend_step`).
+    #[error("{0}")]
+    Setting(#[from] SettingError),
     /// The robot of the problem does not fit (a joint vector of the wrong length, ...).
     #[error(transparent)]
     Kinematics(#[from] pomnetf_kinematics::Error),

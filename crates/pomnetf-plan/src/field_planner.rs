@@ -13,18 +13,22 @@
 //! the flows (top level and halves, with their rotation shortcuts) in `flow_s`, the rest of
 //! OManip in `omanip_s`.
 
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
+use pomnetf_geometry::check::SettingError;
 use pomnetf_geometry::{Pose, TimeField};
 use serde::Deserialize;
 
-use crate::error::{Error, Result};
-use crate::finish::{PlanTail, deadline_after};
+use crate::call::{HalfPaths, PlanCall};
+use crate::error::Result;
+use crate::failure::FailureReason;
+use crate::finish::PlanTail;
 use crate::flow::{FlowConfig, object_path_within};
-use crate::omanip::{OManipConfig, OManipOutcome, omanip};
-use crate::plan::{FailureReason, FlowStats, PlanOutcome, PlanStats, Planner, Problem};
-use crate::rest::{lifted_ends, splice};
+use crate::omanip::OManipConfig;
+use crate::plan::PlanOutcome;
+use crate::problem::{Planner, Problem};
 use crate::rmp::RmpConfig;
+use crate::stats::{FlowStats, PlanStats};
 use crate::unwind::unwind_rotations;
 use crate::validate::PlanValidationConfig;
 
@@ -79,24 +83,20 @@ impl Default for FieldPlannerConfig {
     }
 }
 
+impl FieldPlannerConfig {
+    /// Refuses settings the planner cannot work with, each named by its dotted path.
+    pub fn check(&self) -> Result<(), SettingError> {
+        self.flow.check().map_err(|e| e.within("flow"))?;
+        self.omanip.check().map_err(|e| e.within("omanip"))?;
+        self.validation.check().map_err(|e| e.within("validation"))?;
+        self.rmp.check().map_err(|e| e.within("rmp"))
+    }
+}
+
 impl<F: TimeField> FieldPlanner<F> {
     /// A planner named `name` on `field`; refuses settings it cannot work with.
     pub fn new(name: &str, field: F, cfg: FieldPlannerConfig) -> Result<FieldPlanner<F>> {
-        let flow = &cfg.flow;
-        for (what, value) in [
-            ("flow.step", flow.step),
-            ("flow.max_step", flow.max_step),
-            ("flow.stop_distance", flow.stop_distance),
-        ] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(Error::InvalidValue {
-                    what: what.into(),
-                    value,
-                    reason: "must be positive",
-                });
-            }
-        }
-        cfg.omanip.check()?;
+        cfg.check()?;
         Ok(FieldPlanner { name: name.to_string(), field, cfg })
     }
 
@@ -111,39 +111,35 @@ impl<F: TimeField> FieldPlanner<F> {
     }
 }
 
+impl<F: TimeField> FieldPlanner<F> {
+    /// Rotation shortcuts of `poses` when [`FieldPlannerConfig::unwind`] is on.
+    fn unwind(&self, problem: &Problem<'_>, poses: &mut [Pose]) {
+        if self.cfg.unwind {
+            unwind_rotations(problem, poses, &self.cfg.validation.object, self.cfg.unwind_depth);
+        }
+    }
+}
+
 impl<F: TimeField> Planner for FieldPlanner<F> {
     fn name(&self) -> &str {
         &self.name
     }
 
     fn plan(&self, problem: &Problem<'_>) -> Result<PlanOutcome> {
-        let started = Instant::now();
-        let deadline = deadline_after(started, problem.limits().time_s);
-        let tail = PlanTail {
-            name: &self.name,
-            smoothing: self.cfg.smoothing,
-            rmp: &self.cfg.rmp,
-            validation: &self.cfg.validation,
-            started,
-        };
-        if let Some(refused) = tail.refuse(problem) {
+        let cfg = &self.cfg;
+        let call = PlanCall::new(
+            problem,
+            PlanTail::now(&self.name, cfg.smoothing, &cfg.rmp, &cfg.validation),
+        );
+        if let Some(refused) = call.refuse() {
             return Ok(refused);
         }
         let mut stats = PlanStats::default();
-        let fail = |reason: FailureReason, stats: PlanStats| Ok(tail.fail(reason, stats));
         let flow_started = Instant::now();
         let workspace = &problem.scene().workspace;
         // The flow joins the poses lifted off the ends that are rests (see `crate::rest`).
-        let (start, goal) = (problem.start(), problem.goal());
-        let [lifted_start, lifted_goal] = lifted_ends(problem, self.cfg.omanip.lift_height);
-        let path = object_path_within(
-            &self.field,
-            lifted_start.as_ref().unwrap_or(start),
-            lifted_goal.as_ref().unwrap_or(goal),
-            &self.cfg.flow,
-            workspace,
-        );
-        let top_flow = flow_started.elapsed();
+        let [from, to] = call.ends(self.cfg.omanip.lift_height);
+        let path = object_path_within(&self.field, &from, &to, &self.cfg.flow, workspace);
         stats.flow = Some(FlowStats {
             stop: path.stop,
             steps: path.steps,
@@ -157,53 +153,41 @@ impl<F: TimeField> Planner for FieldPlanner<F> {
         let flow_failure =
             (!path.met()).then_some(FailureReason::ObjectPath { stop: path.stop, gap: path.gap });
         if let Some(failure) = flow_failure.clone().filter(|_| !self.cfg.decouple_unmet) {
-            stats.timings.flow_s = top_flow.as_secs_f64();
-            return fail(failure, stats);
+            stats.timings.flow_s = flow_started.elapsed().as_secs_f64();
+            return Ok(call.fail(failure, stats));
         }
-        // The halves' flows are timed inside OManip's time and moved to flow_s.
-        let omanip_started = Instant::now();
-        let mut half_flows = Duration::ZERO;
-        let unwind = |poses: &mut Vec<Pose>| {
-            if self.cfg.unwind {
-                unwind_rotations(
-                    problem,
-                    poses,
-                    &self.cfg.validation.object,
-                    self.cfg.unwind_depth,
-                );
-            }
-        };
-        let mut replan = |a: &Pose, b: &Pose| {
-            let t = Instant::now();
-            let half = object_path_within(&self.field, a, b, &self.cfg.flow, workspace);
-            let mut poses = half.met().then_some(half.poses);
-            if let Some(p) = poses.as_mut() {
-                unwind(p);
-            }
-            half_flows += t.elapsed();
-            poses
-        };
         let mut mid = match flow_failure {
             None => path.poses,
-            Some(_) => vec![lifted_start.unwrap_or(*start), lifted_goal.unwrap_or(*goal)],
+            Some(_) => vec![from, to],
         };
-        let unwind_started = Instant::now();
-        unwind(&mut mid);
-        let top_unwind = unwind_started.elapsed();
-        let poses = splice(start, lifted_start.is_some(), mid, goal, lifted_goal.is_some());
-        let outcome = omanip(problem, &poses, &mut replan, &self.cfg.omanip, deadline)?;
-        let omanip_time = omanip_started.elapsed();
-        stats.timings.flow_s = (top_flow + top_unwind + half_flows).as_secs_f64();
-        stats.timings.omanip_s = omanip_time.saturating_sub(half_flows + top_unwind).as_secs_f64();
-        let solution = match outcome {
-            OManipOutcome::Solved(s) => s,
-            OManipOutcome::Failed(f) => {
-                stats.omanip = f.stats;
-                return fail(flow_failure.unwrap_or(f.reason), stats);
-            }
-        };
-        stats.omanip = solution.stats;
-        Ok(tail.finish(problem, solution.segments, solution.regrasps, stats))
+        self.unwind(problem, &mut mid);
+        let top_path = flow_started.elapsed();
+        let mut halves = FlowHalves { planner: self, problem, flow_failure };
+        call.carry(mid, stats, top_path, &self.cfg.omanip, &mut halves)
+    }
+}
+
+/// Decouple's halves of a [`FieldPlanner`]: the flow again between the halves' ends.
+struct FlowHalves<'f, 'p, 'a, F> {
+    planner: &'f FieldPlanner<F>,
+    problem: &'p Problem<'a>,
+    /// Why the top flow failed, when it did: the call's failure if OManip finds no motion.
+    flow_failure: Option<FailureReason>,
+}
+
+impl<F: TimeField> HalfPaths for FlowHalves<'_, '_, '_, F> {
+    fn half(&mut self, a: &Pose, b: &Pose) -> Option<Vec<Pose>> {
+        let (planner, workspace) = (self.planner, &self.problem.scene().workspace);
+        let half = object_path_within(&planner.field, a, b, &planner.cfg.flow, workspace);
+        let mut poses = half.met().then_some(half.poses);
+        if let Some(p) = poses.as_mut() {
+            planner.unwind(self.problem, p);
+        }
+        poses
+    }
+
+    fn failure(&self, reason: FailureReason) -> FailureReason {
+        self.flow_failure.clone().unwrap_or(reason)
     }
 }
 

@@ -6,12 +6,14 @@ use std::time::{Duration, Instant};
 
 use pomnetf_geometry::Real;
 
-use crate::omanip::smooth_unchecked;
-use crate::plan::{
-    Failure, FailureReason, Plan, PlanOutcome, PlanStats, Problem, Regrasp, Segment,
-};
+use crate::failure::PlanFailure;
+use crate::failure::{Failure, FailureReason};
+use crate::plan::{Plan, PlanOutcome, Regrasp, Segment};
+use crate::problem::Problem;
 use crate::rmp::RmpConfig;
-use crate::validate::{PlanFailure, PlanValidationConfig, check_plan};
+use crate::rmp::smooth_unchecked;
+use crate::stats::PlanStats;
+use crate::validate::{PlanValidationConfig, check_plan};
 
 /// `started` plus a budget of `time_s` seconds, at most a year (so an infinite or huge budget
 /// is a far deadline, not an overflow).
@@ -37,7 +39,17 @@ pub struct PlanTail<'c> {
     pub started: Instant,
 }
 
-impl PlanTail<'_> {
+impl<'c> PlanTail<'c> {
+    /// The tail of a call that starts now.
+    pub fn now(
+        name: &'c str,
+        smoothing: bool,
+        rmp: &'c RmpConfig,
+        validation: &'c PlanValidationConfig,
+    ) -> PlanTail<'c> {
+        PlanTail { name, smoothing, rmp, validation, started: Instant::now() }
+    }
+
     /// The failure every planner reports before planning: no grasps, or an end the
     /// reachability map marks unreachable. `None` when planning can start.
     pub fn refuse(&self, problem: &Problem<'_>) -> Option<PlanOutcome> {

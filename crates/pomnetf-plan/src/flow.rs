@@ -10,6 +10,7 @@
 //! [`FlowConfig::max_step`], and a flow whose ends stop approaching each other is reported as
 //! stalled instead of spinning to the step limit.
 
+use pomnetf_geometry::check::{self, SettingError};
 use pomnetf_geometry::math::Point3;
 use pomnetf_geometry::parry::bounding_volume::Aabb;
 use pomnetf_geometry::{POSE_DIM, Pose, PoseMetric, Real, TimeField};
@@ -32,6 +33,15 @@ pub struct FlowConfig {
     pub stall_window: usize,
     /// Default: 0.02.
     pub stall_fraction: Real,
+}
+
+impl FlowConfig {
+    /// Refuses settings the flow cannot work with.
+    pub fn check(&self) -> Result<(), SettingError> {
+        check::positive("step", self.step)?;
+        check::positive("max_step", self.max_step)?;
+        check::positive("stop_distance", self.stop_distance)
+    }
 }
 
 impl Default for FlowConfig {

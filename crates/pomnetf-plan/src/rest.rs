@@ -22,7 +22,7 @@ use pomnetf_geometry::math::Vector3;
 use pomnetf_geometry::placement::{RestConfig, Rests};
 use pomnetf_geometry::{Pose, Real};
 
-use crate::plan::Problem;
+use crate::problem::Problem;
 
 /// A problem's rests: its own, or computed for the object with the default settings.
 pub(crate) enum ProblemRests<'a> {

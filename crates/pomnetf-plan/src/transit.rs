@@ -11,12 +11,12 @@
 //! check's own. The result is a polyline with at most `step` of any joint between waypoints,
 //! so the validator checks it as it checks a straight transit.
 
+use pomnetf_geometry::check::{self, SettingError};
 use pomnetf_geometry::{Object, Pose, Real, Scene};
 use pomnetf_kinematics::{PathCheckConfig, Robot};
 use rand::Rng;
 use serde::Deserialize;
 
-use crate::omanip::transit_path;
 use crate::validate::{check_transit, transit_probe_collides};
 
 /// Settings of [`plan_transit`]'s search when the straight transit collides.
@@ -42,6 +42,14 @@ pub struct TransitConfig {
     pub search_resolution: Real,
 }
 
+impl TransitConfig {
+    /// Refuses settings the transit search cannot work with.
+    pub fn check(&self) -> Result<(), SettingError> {
+        check::positive("extend_step", self.extend_step)?;
+        check::positive("search_resolution", self.search_resolution)
+    }
+}
+
 impl Default for TransitConfig {
     fn default() -> TransitConfig {
         TransitConfig {
@@ -57,7 +65,7 @@ impl Default for TransitConfig {
 
 /// What the transit is between, and how it is checked.
 #[derive(Debug)]
-pub struct TransitProblem<'a> {
+pub(crate) struct TransitProblem<'a> {
     /// The arm.
     pub robot: &'a Robot,
     /// The obstacles.
@@ -96,7 +104,7 @@ impl TransitProblem<'_> {
 const PROBE_STRIDE: usize = 8;
 
 /// The straight transit from `a` to `b`, when it is collision-free.
-pub fn straight_transit(
+pub(crate) fn straight_transit(
     problem: &TransitProblem<'_>,
     a: &[Real],
     b: &[Real],
@@ -108,7 +116,7 @@ pub fn straight_transit(
 /// A collision-free transit from `a` to `b` by RRT-Connect and shortcuts (the straight one is
 /// not tried here: see [`straight_transit`]); `None` when none was found in
 /// `cfg.max_iterations` samples.
-pub fn search_transit(
+pub(crate) fn search_transit(
     problem: &TransitProblem<'_>,
     a: &[Real],
     b: &[Real],
@@ -273,6 +281,19 @@ fn densified(problem: &TransitProblem<'_>, nodes: &[Vec<Real>]) -> Vec<Vec<Real>
         res.extend(edge.into_iter().skip(1));
     }
     res
+}
+
+/// The straight joint-space path from `a` to `b` (both included), at most `step` per joint
+/// between waypoints.
+pub fn transit_path(a: &[Real], b: &[Real], step: Real) -> Vec<Vec<Real>> {
+    let largest = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, Real::max);
+    let n = ((largest / step).ceil() as usize).max(1);
+    (0..=n)
+        .map(|k| {
+            let s = k as Real / n as Real;
+            a.iter().zip(b).map(|(x, y)| x + (y - x) * s).collect()
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -27,7 +27,7 @@
 
 use pomnetf_geometry::{Pose, PoseMetric, Real};
 
-use crate::plan::Problem;
+use crate::problem::Problem;
 use crate::validate::{ValidationConfig, check_object_path};
 
 /// Replaces orientations of `poses` by geodesic stretches (see the module docs), trying

@@ -7,7 +7,7 @@ use pomnetf_kinematics::{Grasp, Robot};
 use super::*;
 use crate::check_plan;
 use crate::omanip::OManipConfig;
-use crate::plan::Limits;
+use crate::problem::Limits;
 use crate::validate::{PlanValidationConfig, ValidationConfig};
 use pomnetf_oracle::OracleConfig;
 
@@ -354,7 +354,7 @@ fn a_smoothed_segment_the_validation_rejects_goes_back_to_its_ik_waypoints() {
     oracle("the detour with its IK waypoints", &f, p, &OracleConfig::default());
     // The same smoothing checked segment by segment (`smooth`) rejects it too.
     let mut segments = p.segments.clone();
-    let alone = crate::omanip::smooth(&problem, &mut segments, &cfg.rmp, &cfg.validation);
+    let alone = crate::rmp::smooth(&problem, &mut segments, &cfg.rmp, &cfg.validation);
     assert_eq!((alone.smoothed, alone.fallbacks), (0, p.segments.len()), "{alone:?}");
 }
 

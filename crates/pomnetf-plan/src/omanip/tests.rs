@@ -1,7 +1,11 @@
 use std::f64::consts::PI;
 
+use super::chain::join;
+use super::ctx::Chain;
 use super::*;
+use crate::failure::Budget;
 use crate::plan::PlanGrasp;
+use crate::transit::transit_path;
 
 #[track_caller]
 fn check_decouple(start: Pose, goal: Pose, expect: Option<Pose>) {
@@ -127,20 +131,20 @@ fn join_merges_a_continued_grasp_and_records_a_regrasp_otherwise() {
 #[test]
 fn settings_out_of_range_are_refused() {
     let cfg = OManipConfig { waypoint_translation: 0.0, ..OManipConfig::default() };
-    let err = cfg.check().unwrap_err().to_string();
+    let err = cfg.check().unwrap_err().within("omanip").to_string();
     assert!(err.contains("omanip.waypoint_translation"), "{err}");
     let cfg = OManipConfig { first_waypoint_attempts: 0, ..OManipConfig::default() };
     assert!(cfg.check().is_err());
     let cfg = OManipConfig { carry_step: 0.0, ..OManipConfig::default() };
-    assert!(cfg.check().unwrap_err().to_string().contains("omanip.carry_step"));
+    assert_eq!(cfg.check().unwrap_err().path(), "carry_step");
     let cfg = OManipConfig { carry_max_translation: Real::NAN, ..OManipConfig::default() };
-    assert!(cfg.check().unwrap_err().to_string().contains("omanip.carry_max_translation"));
+    assert!(cfg.check().unwrap_err().path() == "carry_max_translation");
     let transit = crate::TransitConfig { extend_step: -0.1, ..Default::default() };
     let cfg = OManipConfig { transit, ..OManipConfig::default() };
-    assert!(cfg.check().unwrap_err().to_string().contains("omanip.transit.extend_step"));
+    assert!(cfg.check().unwrap_err().path() == "transit.extend_step");
     let transit = crate::TransitConfig { search_resolution: 0.0, ..Default::default() };
     let cfg = OManipConfig { transit, ..OManipConfig::default() };
-    assert!(cfg.check().unwrap_err().to_string().contains("omanip.transit.search_resolution"));
+    assert!(cfg.check().unwrap_err().path() == "transit.search_resolution");
     OManipConfig::default().check().unwrap();
 }
 
@@ -240,8 +244,10 @@ fn a_spent_work_budget_stops_omanip_with_its_name() {
         let OManipOutcome::Failed(again) = run() else { panic!("{budget:?}: solved") };
         assert_eq!(again.stats, failure.stats, "{budget:?}: the same work both times");
     }
-    let err = OManipConfig { max_ik_waypoints: 0, ..OManipConfig::default() }.check().unwrap_err();
-    assert!(err.to_string().contains("omanip.max_ik_waypoints"), "{err}");
+    // omanip() itself refuses it, naming the setting by its path from the planner's config.
+    let cfg = OManipConfig { max_ik_waypoints: 0, ..OManipConfig::default() };
+    let err = omanip(&problem, &[start, goal], &mut straight_path, &cfg, deadline).unwrap_err();
+    assert!(err.to_string().contains("omanip.max_ik_waypoints = 0"), "{err}");
 }
 
 #[test]

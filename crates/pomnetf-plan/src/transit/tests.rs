@@ -74,7 +74,7 @@ fn a_transit_goes_around_what_the_straight_one_hits_and_is_checked_like_it() {
     // Where the straight transit is free, it is the one returned.
     let c = down_at(&robot, &scene, 0.3, 0.2, 0.2);
     let straight = straight_transit(&problem, &a, &c).expect("a free straight transit");
-    assert_eq!(straight, crate::omanip::transit_path(&a, &c, problem.step));
+    assert_eq!(straight, crate::transit::transit_path(&a, &c, problem.step));
 }
 
 #[test]
@@ -90,7 +90,7 @@ fn the_transit_probe_rejects_only_transits_the_full_check_rejects() {
         // reach (in the arm's way for some of them).
         let (a, b) = (robot.random_q(&mut rng), robot.random_q(&mut rng));
         let rest = Pose::new(0.3 + 0.01 * i as Real, -0.3 + 0.01 * i as Real, 0.3, 0.0, 0.0, 0.0);
-        let path = crate::omanip::transit_path(&a, &b, 0.25);
+        let path = crate::transit::transit_path(&a, &b, 0.25);
         let full = check_transit(&robot, &scene, &object, &rest, &path, &path_check).is_err();
         let probe = |stride| {
             crate::validate::transit_probe_collides(

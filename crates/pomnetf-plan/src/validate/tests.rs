@@ -1,4 +1,14 @@
+use pomnetf_geometry::distance::signed_distance;
+use pomnetf_geometry::{Object, Scene};
+
 use super::*;
+use crate::failure::ArmFailure;
+use crate::failure::ContactRecord;
+use crate::failure::ObjectPathFailure;
+use crate::failure::PlanFailure;
+use crate::problem::Problem;
+use crate::stats::ObjectPathStats;
+use crate::stats::PlanValidationStats;
 
 fn fixture() -> (Scene, Object, PoseMetric) {
     (
@@ -73,7 +83,7 @@ mod plans {
 
     use super::*;
     use crate::field_planner::{FieldPlanner, FieldPlannerConfig};
-    use crate::plan::Planner;
+    use crate::problem::Planner;
 
     struct Fixture {
         scene: Scene,

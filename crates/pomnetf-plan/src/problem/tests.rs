@@ -2,7 +2,10 @@ use super::*;
 use pomnetf_geometry::{ConstantSpeedField, PoseMetric};
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
 
+use crate::failure::FailureReason;
 use crate::field_planner::{FieldPlanner, FieldPlannerConfig};
+use crate::plan::Plan;
+use crate::problem::Planner;
 
 fn fixture() -> (Scene, Object, Robot, Vec<Grasp>) {
     let object = Object::builtin("004_sugar_box").unwrap();

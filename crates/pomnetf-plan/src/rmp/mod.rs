@@ -65,9 +65,15 @@
 //! max_rotation_deviation * |tool_from_obj translation|`.
 
 use pomnetf_geometry::Pose;
+use pomnetf_geometry::check::{self, Rule, SettingError};
 use pomnetf_geometry::math::{Isometry3, Real};
 use pomnetf_kinematics::{Joint, Robot, tool_pose};
 use serde::{Deserialize, Serialize};
+
+mod segments;
+
+pub use segments::smooth;
+pub(crate) use segments::smooth_unchecked;
 
 /// Settings of [`smooth_segment`]; every default is documented. Joint quantities are radians for
 /// revolute joints and meters for prismatic ones.
@@ -273,8 +279,8 @@ pub fn smooth_segment(robot: &Robot, waypoints: &[Vec<Real>], cfg: &RmpConfig) -
             return unchanged(Fallback::InvalidWaypoint { index }, 0, 0, 0);
         }
     }
-    if let Some(field) = cfg.invalid_field() {
-        return unchanged(Fallback::InvalidConfig { field: field.to_string() }, 0, 0, 0);
+    if let Err(e) = cfg.check() {
+        return unchanged(Fallback::InvalidConfig { field: e.path().to_string() }, 0, 0, 0);
     }
     if n_waypoints < 2 {
         return RmpReport {
@@ -349,8 +355,9 @@ pub fn poses_at(poses: &[Pose], progress: &[Real]) -> Vec<Pose> {
 
 impl RmpConfig {
     /// The first field with which no run can work, if any.
-    fn invalid_field(&self) -> Option<&'static str> {
-        let positive = [
+    /// Refuses settings the smoother cannot work with.
+    pub fn check(&self) -> Result<(), SettingError> {
+        for (field, value) in [
             ("dt", self.dt),
             ("attractor_gain", self.attractor_gain),
             ("attractor_weight", self.attractor_weight),
@@ -360,26 +367,30 @@ impl RmpConfig {
             ("settle_tolerance", self.settle_tolerance),
             ("max_joint_step", self.max_joint_step),
             ("limit_clearance", self.limit_clearance),
-        ];
-        let non_negative = [
+        ] {
+            check::positive(field, value)?;
+        }
+        for (field, value) in [
             ("damping_gain", self.damping_gain),
             ("damping_weight", self.damping_weight),
             ("limit_margin", self.limit_margin),
             ("limit_gain", self.limit_gain),
             ("limit_weight", self.limit_weight),
             ("settle_velocity", self.settle_velocity),
-        ];
-        let at_least_zero = [
+        ] {
+            check::non_negative(field, value)?;
+        }
+        // A deviation bound may be infinite (no bound), not NaN or negative.
+        for (field, value) in [
             ("max_position_deviation", self.max_position_deviation),
             ("max_rotation_deviation", self.max_rotation_deviation),
-        ];
-        positive
-            .iter()
-            .find(|(_, v)| !(v.is_finite() && *v > 0.0))
-            .or_else(|| non_negative.iter().find(|(_, v)| !(v.is_finite() && *v >= 0.0)))
-            // A deviation bound may be infinite (no bound), not NaN or negative.
-            .or_else(|| at_least_zero.iter().find(|(_, v)| v.is_nan() || *v < 0.0))
-            .map(|(field, _)| *field)
+        ] {
+            if value.is_nan() || value < 0.0 {
+                let rule = Rule::Other("must be at least 0 (infinite: no bound)");
+                return Err(SettingError::new(field, value, rule));
+            }
+        }
+        Ok(())
     }
 }
 
