@@ -390,7 +390,6 @@ fn every_decouple_sets_the_object_down_on_a_stable_rest() {
     // The geometric set-downs alone (no rests screened by the grasps, no carries).
     let geometric =
         OManipConfig { regrasp_rests: 0, joint_carry: false, ..OManipConfig::default() };
-    let mut solved = 0;
     for (name, cfg) in [
         ("default", OManipConfig::default()),
         (
@@ -420,11 +419,10 @@ fn every_decouple_sets_the_object_down_on_a_stable_rest() {
                 OManipOutcome::Failed(f) => (false, f.stats, 0),
             }
         );
-        let OManipOutcome::Solved(solution) = outcome else { continue };
-        solved += 1;
+        // Each kind of set-down alone solves this case (checked: none is vacuous).
+        let OManipOutcome::Solved(solution) = outcome else { panic!("{name}: no motion") };
         case.check(name, &solution);
     }
-    assert!(solved >= 1);
 }
 
 #[test]

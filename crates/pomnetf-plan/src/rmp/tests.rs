@@ -284,37 +284,32 @@ fn bad_input_returns_the_waypoints_with_the_reason() {
 }
 
 /// Figures for the notes: `cargo test -p pomnetf-plan rmp::tests::figures -- --nocapture`.
+/// The smoother on a smooth arc and on a jagged path: it keeps the smooth one smooth and within
+/// its deviation bounds, and takes the jagged one's roughness down by two orders of magnitude
+/// (measured: 3.6e-3 to 2.0e-5), ends kept.
 #[test]
-fn figures() {
+fn the_smoother_keeps_an_arc_smooth_and_smooths_a_jagged_path() {
     let robot = Robot::panda();
     let waypoints = arc_waypoints(&robot);
     let cfg = RmpConfig::default();
-    let started = std::time::Instant::now();
-    let runs = 20;
-    let mut report = smooth_segment(&robot, &waypoints, &cfg);
-    for _ in 1..runs {
-        report = smooth_segment(&robot, &waypoints, &cfg);
-    }
-    let per = started.elapsed().as_secs_f64() / runs as f64;
-    println!(
-        "arc: {} waypoints -> {} configurations, {:.3} ms per segment, {:?}, roughness {:.3e} -> {:.3e}",
-        waypoints.len(),
-        report.trajectory.len(),
-        per * 1e3,
-        report.stats,
-        roughness(&waypoints, 0.005),
-        roughness(&report.trajectory, 0.005),
-    );
+    let report = smooth_segment(&robot, &waypoints, &cfg);
+    let stats = &report.stats;
+    assert_eq!(stats.status, RmpStatus::Smoothed, "{stats:?}");
+    assert!(stats.max_position_deviation <= cfg.max_position_deviation, "{stats:?}");
+    assert!(stats.max_rotation_deviation <= cfg.max_rotation_deviation, "{stats:?}");
+    assert_eq!(report.trajectory.first(), waypoints.first());
+    assert_eq!(report.trajectory.last(), waypoints.last());
+    let (before, after) = (roughness(&waypoints, 0.005), roughness(&report.trajectory, 0.005));
+    // 3.4e-7 before, 5.4e-7 after (measured): resampled, still smooth.
+    assert!(after < 2e-6, "arc roughness {before:.3e} -> {after:.3e}");
+
     let jag = jagged(100, 0.01, 7);
-    let started = std::time::Instant::now();
     let report = smooth_segment(&robot, &jag, &unbounded());
-    println!(
-        "jagged: {:.3} ms, {:?}, roughness {:.3e} -> {:.3e}",
-        started.elapsed().as_secs_f64() * 1e3,
-        report.stats,
-        roughness(&jag, 0.005),
-        roughness(&report.trajectory, 0.005),
-    );
+    assert_eq!(report.stats.status, RmpStatus::Smoothed, "{:?}", report.stats);
+    assert_eq!(report.trajectory.first(), jag.first());
+    assert_eq!(report.trajectory.last(), jag.last());
+    let (before, after) = (roughness(&jag, 0.005), roughness(&report.trajectory, 0.005));
+    assert!(after < before / 100.0, "jagged roughness {before:.3e} -> {after:.3e}");
 }
 
 #[test]

@@ -63,6 +63,8 @@ fn no_solved_plan_fails_validation() {
         cases: 30,
         failure_persistence: None,
         rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha,
+        // The same 30 queries every run (proptest draws a random seed by default).
+        rng_seed: proptest::test_runner::RngSeed::Fixed(7),
         ..ProptestConfig::default()
     });
     let free = |p: &Pose| signed_distance(&scene, &object, &p.to_isometry()) > 0.0;
@@ -71,7 +73,8 @@ fn no_solved_plan_fails_validation() {
             prop_assume!(free(&start) && free(&goal));
             let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal)
                 .unwrap()
-                .with_limits(Limits { time_s: 2.0 })
+                // The work budgets decide, not the clock: the same outcome on any machine.
+                .with_limits(Limits { time_s: 120.0 })
                 .unwrap();
             tried.set(tried.get() + 1);
             if let PlanOutcome::Solved(plan) = planner.plan(&problem).unwrap() {
@@ -92,5 +95,7 @@ fn no_solved_plan_fails_validation() {
         .unwrap();
     let (tried, solved, regrasps) = (tried.get(), solved.get(), regrasps.get());
     eprintln!("{solved} of {tried} random queries solved, {regrasps} regrasps");
-    assert!(solved > 0, "some queries are solved: the property is not vacuous");
+    // 16 of the 30 seeded queries are solved (measured); fewer means the planner got weaker, and
+    // the property checked only a few plans.
+    assert!(solved >= 16, "{solved} of {tried} solved: the property checks too few plans");
 }
