@@ -62,7 +62,10 @@ pub fn dataset_for(
             return Ok((data, true));
         }
     }
-    let data = dataset::generate(scene, objects, reach, cfg, progress);
+    let bars = crate::progress::Bars::new();
+    let observer: &dyn pomnetf_geometry::progress::Progress =
+        if progress { &bars } else { &pomnetf_geometry::progress::Silent };
+    let data = dataset::generate(scene, objects, reach, cfg, observer);
     dataset::write(path, &data)?;
     Ok((data, false))
 }

@@ -347,8 +347,13 @@ pub fn workloads<'a>(fx: &'a Fixtures, only: Option<&[String]>) -> Result<Vec<Wo
             seed: 0,
             sampler: PairSamplerConfig::default(),
         };
-        let data =
-            generate(&scene, std::slice::from_ref(&sugar), &AlwaysReachable, &data_cfg, false);
+        let data = generate(
+            &scene,
+            std::slice::from_ref(&sugar),
+            &AlwaysReachable,
+            &data_cfg,
+            &pomnetf_geometry::progress::Silent,
+        );
         let metric = PoseMetric { rot_weight: config.rot_weight };
         let device = Device::Cpu;
         let indices: Vec<usize> = (0..256).map(|i| (i * 7) % data.len()).collect();

@@ -198,6 +198,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     Ok(())
 }
 
+/// FNV-1a 64 of `bytes` as 16 hex digits: a stable digest for cache keys (not cryptographic);
+/// [`crate::Scene::digest`] and [`crate::Object::digest`] use it.
+pub(crate) fn digest_hex(bytes: &[u8]) -> String {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        hash ^= u64::from(*b);
+        hash = hash.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{hash:016x}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

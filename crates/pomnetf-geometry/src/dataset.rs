@@ -8,16 +8,16 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use safetensors::{Dtype, SafeTensors, tensor::TensorView};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result};
+use crate::error::{DatasetErrorKind, Error, Result};
 use crate::math::{Point3, Real};
 use crate::object::{N_CLOUD_POINTS, Object};
 use crate::pose::Pose;
+use crate::progress::Progress;
 use crate::reach::Reachability;
 use crate::sample::{PairSamplerConfig, sample_pair};
 use crate::scene::Scene;
@@ -126,26 +126,19 @@ impl Dataset {
     }
 }
 
-/// Generates `cfg.tuples_per_object` tuples for each object; `progress` shows a bar on stderr
-/// when it is a terminal.
+/// Generates `cfg.tuples_per_object` tuples for each object, reporting to `progress` one stage
+/// `gen-data <scene>` of as many units as tuples, advanced chunk by chunk.
 pub fn generate(
     scene: &Scene,
     objects: &[Object],
     reach: &(impl Reachability + ?Sized),
     cfg: &DatasetConfig,
-    progress: bool,
+    progress: &dyn Progress,
 ) -> Dataset {
     let n_per = cfg.tuples_per_object;
     let n_chunks_per = n_per.div_ceil(CHUNK);
     let total = n_per * objects.len();
-    let bar = if progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{msg} [{elapsed_precise}] {wide_bar} {pos}/{len} tuples ({per_sec}, eta {eta})",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar.set_message(format!("gen-data {}", scene.name));
+    progress.start(&format!("gen-data {}", scene.name), total as u64);
 
     let jobs: Vec<(usize, usize)> =
         (0..objects.len()).flat_map(|o| (0..n_chunks_per).map(move |c| (o, c))).collect();
@@ -160,7 +153,7 @@ pub fn generate(
         let mut scratch = Vec::with_capacity(n);
         speed_batch(scene, object, reach, &starts, &mut at_start, &mut scratch);
         speed_batch(scene, object, reach, &goals, &mut at_goal, &mut scratch);
-        bar.inc(n as u64);
+        progress.advance(n as u64);
         (o as u32, starts, goals, at_start, at_goal)
     };
     #[cfg(feature = "parallel")]
@@ -170,7 +163,7 @@ pub fn generate(
     };
     #[cfg(not(feature = "parallel"))]
     let chunks: Vec<_> = jobs.iter().map(run).collect();
-    bar.finish_and_clear();
+    progress.finish();
 
     let mut res = Dataset {
         header: DatasetHeader {
@@ -241,7 +234,7 @@ pub fn write(path: &Path, dataset: &Dataset) -> Result<()> {
     let io = |source: std::io::Error| Error::Io { path: path.to_path_buf(), source };
     let poses = |v: &[Pose]| f64_bytes(v.iter().flat_map(|p| p.to_array()));
     let column = |v: &[SpeedSample], f: fn(&SpeedSample) -> Real| f64_bytes(v.iter().map(f));
-    let buffers: Vec<(&str, Dtype, Vec<usize>, Vec<u8>)> = vec![
+    let buffers: Vec<(&'static str, Dtype, Vec<usize>, Vec<u8>)> = vec![
         (
             "object_index",
             Dtype::U32,
@@ -267,14 +260,16 @@ pub fn write(path: &Path, dataset: &Dataset) -> Result<()> {
     for (name, dtype, shape, bytes) in &buffers {
         let view = TensorView::new(*dtype, shape.clone(), bytes).map_err(|e| Error::Dataset {
             path: path.to_path_buf(),
-            reason: format!("tensor `{name}`: {e}"),
+            kind: DatasetErrorKind::Tensor { name, message: e.to_string() },
         })?;
         views.push((*name, view));
     }
     let header = serde_json::to_string(&dataset.header).expect("the header serializes");
     let metadata = HashMap::from([(HEADER_KEY.to_string(), header)]);
-    let bytes = safetensors::serialize(views, Some(metadata))
-        .map_err(|e| Error::Dataset { path: path.to_path_buf(), reason: e.to_string() })?;
+    let bytes = safetensors::serialize(views, Some(metadata)).map_err(|e| Error::Dataset {
+        path: path.to_path_buf(),
+        kind: DatasetErrorKind::Tensors(e.to_string()),
+    })?;
     crate::cache::write_atomic(path, &bytes).map_err(io)
 }
 
@@ -282,29 +277,32 @@ pub fn write(path: &Path, dataset: &Dataset) -> Result<()> {
 pub fn read(path: &Path) -> Result<Dataset> {
     let bytes =
         std::fs::read(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
-    let bad = |reason: String| Error::Dataset { path: path.to_path_buf(), reason };
+    let bad = |kind: DatasetErrorKind| Error::Dataset { path: path.to_path_buf(), kind };
     let (_, metadata) = SafeTensors::read_metadata(&bytes)
-        .map_err(|e| bad(format!("not a safetensors file: {e}")))?;
+        .map_err(|e| bad(DatasetErrorKind::NotSafetensors(e.to_string())))?;
     let header_json = metadata
         .metadata()
         .as_ref()
         .and_then(|m| m.get(HEADER_KEY))
-        .ok_or_else(|| bad(format!("no `{HEADER_KEY}` header: not a pomnetf dataset")))?;
-    let header: DatasetHeader =
-        serde_json::from_str(header_json).map_err(|e| bad(format!("header: {e}")))?;
+        .ok_or_else(|| bad(DatasetErrorKind::NoHeader { key: HEADER_KEY }))?;
+    let header: DatasetHeader = serde_json::from_str(header_json)
+        .map_err(|e| bad(DatasetErrorKind::Header(e.to_string())))?;
     if header.schema != 1 {
-        return Err(bad(format!("header schema {} (this build reads 1)", header.schema)));
+        return Err(bad(DatasetErrorKind::Schema { found: header.schema, reads: 1 }));
     }
-    let tensors = SafeTensors::deserialize(&bytes).map_err(|e| bad(e.to_string()))?;
+    let tensors = SafeTensors::deserialize(&bytes)
+        .map_err(|e| bad(DatasetErrorKind::Tensors(e.to_string())))?;
     let n = header.n_tuples;
-    let get = |name: &str, dtype: Dtype, shape: &[usize]| -> Result<Vec<u8>> {
-        let t = tensors.tensor(name).map_err(|e| bad(format!("tensor `{name}`: {e}")))?;
+    let get = |name: &'static str, dtype: Dtype, shape: &[usize]| -> Result<Vec<u8>> {
+        let t = tensors
+            .tensor(name)
+            .map_err(|e| bad(DatasetErrorKind::Tensor { name, message: e.to_string() }))?;
         if t.dtype() != dtype || t.shape() != shape {
-            return Err(bad(format!(
-                "tensor `{name}` is {:?} {:?}, expected {dtype:?} {shape:?}",
-                t.dtype(),
-                t.shape()
-            )));
+            return Err(bad(DatasetErrorKind::TensorShape {
+                name,
+                found: format!("{:?} {:?}", t.dtype(), t.shape()),
+                expected: format!("{dtype:?} {shape:?}"),
+            }));
         }
         Ok(t.data().to_vec())
     };
@@ -330,7 +328,7 @@ pub fn read(path: &Path) -> Result<Dataset> {
         .collect();
     let n_objects = header.objects.len();
     if let Some(bad_index) = object_index.iter().find(|&&o| o as usize >= n_objects) {
-        return Err(bad(format!("object index {bad_index} out of range ({n_objects} objects)")));
+        return Err(bad(DatasetErrorKind::ObjectIndex { index: *bad_index, n_objects }));
     }
     let clouds = f64s(get("clouds", Dtype::F64, &[n_objects, N_CLOUD_POINTS, 3])?)
         .chunks_exact(N_CLOUD_POINTS * 3)

@@ -11,6 +11,7 @@ mod format;
 pub mod load;
 pub mod math;
 pub mod object;
+mod parts;
 pub mod placement;
 pub mod pose;
 pub mod progress;
@@ -23,7 +24,7 @@ pub mod speed;
 /// parry3d (f64), whose shapes and boxes appear in this crate's API.
 pub use parry3d_f64 as parry;
 
-pub use error::{Error, MeshErrorKind, Result};
+pub use error::{DatasetErrorKind, Error, FieldErrorKind, MeshErrorKind, NoRestKind, Result};
 pub use field::{ConstantSpeedField, TimeField, TimeSample};
 pub use math::Real;
 pub use object::{CollisionModel, Object, Split};

@@ -12,10 +12,11 @@ use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use parry3d_f64::shape::SharedShape;
 
 use crate::error::{Error, Result};
-use crate::format;
 use crate::math::{Isometry3, Real, Vector3};
 use crate::pose::Pose;
 use crate::shape::Primitive;
+
+mod from_file;
 
 /// How far (m) beyond the workspace bounds [`Scene::in_workspace`] still accepts a position.
 pub const WORKSPACE_TOLERANCE: Real = 1e-9;
@@ -168,19 +169,19 @@ impl Scene {
         };
         let source = PathBuf::from(format!("builtin:{name}"));
         let data_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scenes");
-        format::parse_scene(text, &source, &data_dir)
+        from_file::parse_scene(text, &source, &data_dir)
     }
 
     /// A scene from a TOML file. Mesh paths in it are relative to the file's folder.
     pub fn from_toml_file(path: &Path) -> Result<Scene> {
         let text = crate::load::read_text(path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        format::parse_scene(&text, path, dir)
+        from_file::parse_scene(&text, path, dir)
     }
 
     /// A scene from TOML text; `source` names it in errors, `dir` resolves mesh paths.
     pub fn from_toml_str(text: &str, source: &Path, dir: &Path) -> Result<Scene> {
-        format::parse_scene(text, source, dir)
+        from_file::parse_scene(text, source, dir)
     }
 
     /// A built-in name or a path to a `.toml` file.
@@ -282,7 +283,7 @@ impl Scene {
         for o in &self.obstacles {
             text.push_str(&format!("|{}:{:?}:{:?}", o.name, o.kind, o.world_from_obstacle));
         }
-        crate::format::digest_hex(text.as_bytes())
+        crate::cache::digest_hex(text.as_bytes())
     }
 
     /// True when the object frame's origin of `pose` lies inside the workspace bounds, up to
@@ -324,7 +325,7 @@ pub fn obstacle_under(support: &Support, obstacles: &[Obstacle]) -> Option<usize
     let plane = normal.dot(&support.world_from_support.translation.vector);
     let [hx, hy] = [support.size[0] / 2.0, support.size[1] / 2.0];
     obstacles.iter().position(|o| {
-        let top = crate::placement::shape_support(&o.world_from_shape, o.shape.as_ref(), &normal);
+        let top = crate::shape::shape_support(&o.world_from_shape, o.shape.as_ref(), &normal);
         if (top - plane).abs() > SUPPORT_TOLERANCE {
             return false;
         }

@@ -3,7 +3,7 @@
 //! Cylinders and capsules have their axis along the local z axis (parry's own are along y; the
 //! correction lives in [`Primitive::to_shared`] only).
 
-use parry3d_f64::shape::SharedShape;
+use parry3d_f64::shape::{Shape, SharedShape};
 
 use crate::math::{Isometry3, Real, UnitQuaternion, Vector3};
 
@@ -94,4 +94,37 @@ impl Primitive {
             Primitive::Sphere { radius } => vec![("radius", vec![radius])],
         }
     }
+}
+
+/// The farthest reach of one shape at `iso` along `dir` (unit), meters: its exact support
+/// function for convex shapes and compounds of them, its bounding box's otherwise.
+pub(crate) fn shape_support(iso: &Isometry3<Real>, shape: &dyn Shape, dir: &Vector3<Real>) -> Real {
+    if let Some(map) = shape.as_support_map() {
+        let local = iso.inverse_transform_vector(dir);
+        return dir.dot(&(iso * map.local_support_point(&local)).coords);
+    }
+    if let Some(compound) = shape.as_compound() {
+        return compound
+            .shapes()
+            .iter()
+            .map(|(sub, part)| shape_support(&(iso * sub), part.as_ref(), dir))
+            .fold(Real::MIN, Real::max);
+    }
+    let aabb = shape.compute_aabb(iso);
+    (0..8)
+        .map(|k| {
+            let corner =
+                Vector3::from_fn(|i, _| if k >> i & 1 == 1 { aabb.maxs[i] } else { aabb.mins[i] });
+            dir.dot(&corner)
+        })
+        .fold(Real::MIN, Real::max)
+}
+
+/// The farthest reach of convex parts `(frame_from_part, shape)` along `dir` (unit), meters:
+/// the exact support function of their union.
+pub(crate) fn support_value(parts: &[(Isometry3<Real>, SharedShape)], dir: &Vector3<Real>) -> Real {
+    parts
+        .iter()
+        .map(|(iso, shape)| shape_support(iso, shape.as_ref(), dir))
+        .fold(Real::MIN, Real::max)
 }

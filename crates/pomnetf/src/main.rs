@@ -560,7 +560,13 @@ fn gen_data(
     let cfg = DatasetConfig { tuples_per_object: tuples, seed, sampler };
     let reach = reach.load(&scene)?;
     let started = Instant::now();
-    let data = dataset::generate(&scene, &objects, reach.as_ref(), &cfg, true);
+    let data = dataset::generate(
+        &scene,
+        &objects,
+        reach.as_ref(),
+        &cfg,
+        &pomnetf_bench::progress::Bars::new(),
+    );
     let generate_s = started.elapsed().as_secs_f64();
     dataset::write(out, &data)?;
     Ok(json!({

@@ -22,7 +22,13 @@ pub(crate) fn train_step(c: &mut Criterion) {
         .collect();
     let data_cfg =
         DatasetConfig { tuples_per_object: 1000, seed: 0, sampler: PairSamplerConfig::default() };
-    let data = generate(&scene, &objects, &AlwaysReachable, &data_cfg, false);
+    let data = generate(
+        &scene,
+        &objects,
+        &AlwaysReachable,
+        &data_cfg,
+        &pomnetf_geometry::progress::Silent,
+    );
     let config = ModelConfig::default();
     let metric = PoseMetric { rot_weight: config.rot_weight };
     let device = Device::Cpu;

@@ -39,7 +39,7 @@ fn dataset(scene: &Scene, tuples: usize) -> Dataset {
     let objects = vec![Object::builtin("004_sugar_box").unwrap()];
     let cfg =
         DatasetConfig { tuples_per_object: tuples, seed: 1, sampler: PairSamplerConfig::default() };
-    generate(scene, &objects, &AlwaysReachable, &cfg, false)
+    generate(scene, &objects, &AlwaysReachable, &cfg, &pomnetf_geometry::progress::Silent)
 }
 
 #[test]
@@ -185,7 +185,13 @@ fn sphere_around_a_box_matches_a_grid_solution() {
     let sphere = Object::from_parts("sphere", "test".into(), vec![(iso, ball)], None).unwrap();
     let sampler = PairSamplerConfig { translation_only: true, ..PairSamplerConfig::default() };
     let cfg = DatasetConfig { tuples_per_object: 20_000, seed: 2, sampler };
-    let data = generate(&scene, std::slice::from_ref(&sphere), &AlwaysReachable, &cfg, false);
+    let data = generate(
+        &scene,
+        std::slice::from_ref(&sphere),
+        &AlwaysReachable,
+        &cfg,
+        &pomnetf_geometry::progress::Silent,
+    );
     let dir = tempfile::tempdir().unwrap();
     let train_cfg = TrainConfig { batch_size: 500, ..small_train(2000) };
     let report = train(&scene, &data, &train_cfg, dir.path(), false, false).unwrap();

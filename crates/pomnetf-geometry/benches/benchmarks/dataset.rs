@@ -13,7 +13,9 @@ pub(crate) fn gen_data_chunk(c: &mut Criterion) {
     group.throughput(Throughput::Elements(2048));
     group.sample_size(10);
     group.bench_function("gen_data_2048", |b| {
-        b.iter(|| generate(&scene, &objects, &AlwaysReachable, &cfg, false))
+        b.iter(|| {
+            generate(&scene, &objects, &AlwaysReachable, &cfg, &pomnetf_geometry::progress::Silent)
+        })
     });
     group.finish();
 }

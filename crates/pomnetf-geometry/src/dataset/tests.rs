@@ -6,7 +6,7 @@ fn small(seed: u64) -> Dataset {
     let objects =
         vec![Object::builtin("004_sugar_box").unwrap(), Object::builtin("025_mug").unwrap()];
     let cfg = DatasetConfig { tuples_per_object: 700, seed, sampler: PairSamplerConfig::default() };
-    generate(&scene, &objects, &AlwaysReachable, &cfg, false)
+    generate(&scene, &objects, &AlwaysReachable, &cfg, &crate::progress::Silent)
 }
 
 #[test]
@@ -91,8 +91,8 @@ fn datasets_record_and_apply_their_reachability() {
     let objects = vec![Object::builtin("004_sugar_box").unwrap()];
     let cfg =
         DatasetConfig { tuples_per_object: 600, seed: 5, sampler: PairSamplerConfig::default() };
-    let always = generate(&scene, &objects, &AlwaysReachable, &cfg, false);
-    let half = generate(&scene, &objects, &LeftHalf, &cfg, false);
+    let always = generate(&scene, &objects, &AlwaysReachable, &cfg, &crate::progress::Silent);
+    let half = generate(&scene, &objects, &LeftHalf, &cfg, &crate::progress::Silent);
     assert_eq!(always.header.reachability, crate::ALWAYS_REACHABLE);
     assert_eq!(half.header.reachability, "left-half");
     assert_eq!(always.starts, half.starts, "the same pairs, other speeds");

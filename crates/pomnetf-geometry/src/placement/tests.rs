@@ -1,13 +1,17 @@
+use std::f64::consts::{PI, TAU};
 use std::path::PathBuf;
 
 use approx::assert_relative_eq;
 use proptest::prelude::{ProptestConfig, any, proptest};
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::*;
+use crate::error::Error;
+use crate::object::Object;
 use crate::object::builtin_objects;
 use crate::scene::BUILTIN_SCENES;
+use crate::scene::Scene;
 use crate::shape::Primitive;
 
 fn primitive_object(name: &str, primitive: Primitive) -> Object {
