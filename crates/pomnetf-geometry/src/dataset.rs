@@ -13,6 +13,7 @@ use rand_chacha::ChaCha8Rng;
 use safetensors::{Dtype, SafeTensors, tensor::TensorView};
 use serde::{Deserialize, Serialize};
 
+use crate::check::{self, SettingError};
 use crate::error::{DatasetErrorKind, Error, Result};
 use crate::math::{Point3, Real};
 use crate::object::{N_CLOUD_POINTS, Object};
@@ -44,6 +45,15 @@ pub struct DatasetConfig {
     /// How pairs are drawn.
     #[serde(default)]
     pub sampler: PairSamplerConfig,
+}
+
+impl DatasetConfig {
+    /// Checks every setting: at least one tuple per object, and the sampler's (under
+    /// `sampler`).
+    pub fn check(&self) -> Result<(), SettingError> {
+        check::at_least("tuples_per_object", self.tuples_per_object, 1)?;
+        self.sampler.check().map_err(|e| e.within("sampler"))
+    }
 }
 
 /// The header stored beside the tensors: everything needed to tell whether a dataset is stale.

@@ -6,6 +6,7 @@ use parry3d_f64::bounding_volume::Aabb;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::check::{self, SettingError};
 use crate::distance::distance;
 use crate::math::{Real, UnitQuaternion, Vector3};
 use crate::object::Object;
@@ -34,6 +35,18 @@ pub struct PairSamplerConfig {
     /// Every pose keeps the identity orientation (a translation-only problem). Default: false.
     #[serde(default)]
     pub translation_only: bool,
+}
+
+impl PairSamplerConfig {
+    /// Checks every setting: `near_fraction` in [0, 1], the band and the goal's reach finite and
+    /// at least 0, `max_attempts` at least 1.
+    pub fn check(&self) -> Result<(), SettingError> {
+        check::within("near_fraction", self.near_fraction, 0.0, 1.0)?;
+        check::non_negative("near_band", self.near_band)?;
+        check::non_negative("goal_max_translation", self.goal_max_translation)?;
+        check::non_negative("goal_max_rotation", self.goal_max_rotation)?;
+        check::at_least("max_attempts", self.max_attempts, 1)
+    }
 }
 
 impl Default for PairSamplerConfig {

@@ -40,6 +40,7 @@
 use std::collections::BTreeMap;
 
 use nalgebra::{Isometry3, Point3};
+use pomnetf_geometry::check::{self, SettingError};
 use pomnetf_geometry::{Object, Scene};
 use serde::{Deserialize, Serialize};
 
@@ -118,6 +119,28 @@ impl OracleConfig {
     /// The defaults without the rest rule (every other regrasp check stays).
     pub fn without_rest_rule() -> OracleConfig {
         OracleConfig { rest_rule: false, ..OracleConfig::default() }
+    }
+
+    /// Checks every setting: the interpolation steps positive, every tolerance finite and at
+    /// least 0. The path of a refused setting is its field's name; callers prefix theirs.
+    pub fn check(&self) -> Result<(), SettingError> {
+        check::positive("max_joint_step", self.max_joint_step)?;
+        check::positive("max_finger_step", self.max_finger_step)?;
+        let tolerances = [
+            ("contact_tolerance", self.contact_tolerance),
+            ("touch_tolerance", self.touch_tolerance),
+            ("hand_translation", self.hand_translation),
+            ("hand_rotation", self.hand_rotation),
+            ("endpoint_translation", self.endpoint_translation),
+            ("endpoint_rotation", self.endpoint_rotation),
+            ("join_tolerance", self.join_tolerance),
+            ("limit_tolerance", self.limit_tolerance),
+            ("rest_height_tolerance", self.rest_height_tolerance),
+            ("rest_contact_band", self.rest_contact_band),
+            ("rest_tilt_tolerance", self.rest_tilt_tolerance),
+            ("rest_com_margin", self.rest_com_margin),
+        ];
+        tolerances.iter().try_for_each(|(field, value)| check::non_negative(field, *value))
     }
 }
 

@@ -44,16 +44,34 @@ pub enum Error {
     },
     /// A `<mesh>` collision geometry without a mesh folder, or a mesh file that cannot be read
     /// or has no hull.
-    #[error("urdf: link `{link}`: mesh {}: {reason}", path.display())]
+    #[error("urdf: link `{link}`: mesh {}: {kind}", path.display())]
     Mesh {
         /// The link.
         link: String,
         /// The mesh file (as written when no folder was given).
         path: PathBuf,
         /// What went wrong.
-        reason: String,
+        kind: MeshErrorKind,
     },
     /// The plan JSON does not parse into the `plan.json` layout.
     #[error("plan json: {0}")]
     PlanJson(#[from] serde_json::Error),
+}
+
+/// What is wrong with a link's collision mesh ([`Error::Mesh`]).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum MeshErrorKind {
+    /// A `<mesh>` geometry while no mesh folder was given.
+    #[error("a mesh needs a mesh folder")]
+    NoFolder,
+    /// The file cannot be opened.
+    #[error("{0}")]
+    Open(#[source] std::io::Error),
+    /// The file is not STL.
+    #[error("{0}")]
+    Stl(#[source] std::io::Error),
+    /// The vertices span no volume.
+    #[error("no convex hull (degenerate vertices)")]
+    NoHull,
 }

@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use parry3d_f64::shape::{Capsule, SharedShape};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, MeshErrorKind, Result};
 
 /// A robot as the oracle reads it from URDF text.
 #[derive(Debug, Clone)]
@@ -525,7 +525,7 @@ fn shape_of(
             let hull = SharedShape::convex_hull(&points).ok_or_else(|| Error::Mesh {
                 link: link.into(),
                 path: filename.into(),
-                reason: "no convex hull (degenerate vertices)".into(),
+                kind: MeshErrorKind::NoHull,
             })?;
             (origin, hull)
         }
@@ -536,9 +536,9 @@ fn shape_of(
 /// The vertices of the STL file `filename` under `mesh_dir`.
 fn read_mesh(link: &str, filename: &str, mesh_dir: Option<&Path>) -> Result<Vec<[f64; 3]>> {
     let mesh_error =
-        |path: PathBuf, reason: String| Error::Mesh { link: link.into(), path, reason };
+        |path: PathBuf, kind: MeshErrorKind| Error::Mesh { link: link.into(), path, kind };
     let Some(dir) = mesh_dir else {
-        return Err(mesh_error(filename.into(), "a mesh needs a mesh folder".into()));
+        return Err(mesh_error(filename.into(), MeshErrorKind::NoFolder));
     };
     let path = if let Some(rest) = filename.strip_prefix("package://") {
         // Drop the package name: the folder stands for the package.
@@ -550,8 +550,9 @@ fn read_mesh(link: &str, filename: &str, mesh_dir: Option<&Path>) -> Result<Vec<
         dir.join(filename)
     };
     let mut file =
-        std::fs::File::open(&path).map_err(|e| mesh_error(path.clone(), e.to_string()))?;
-    let mesh = stl_io::read_stl(&mut file).map_err(|e| mesh_error(path.clone(), e.to_string()))?;
+        std::fs::File::open(&path).map_err(|e| mesh_error(path.clone(), MeshErrorKind::Open(e)))?;
+    let mesh =
+        stl_io::read_stl(&mut file).map_err(|e| mesh_error(path.clone(), MeshErrorKind::Stl(e)))?;
     Ok(mesh.vertices.iter().map(|v| [f64::from(v[0]), f64::from(v[1]), f64::from(v[2])]).collect())
 }
 

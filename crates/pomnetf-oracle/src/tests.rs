@@ -284,12 +284,11 @@ fn scene_sunk(depth: f64) -> Scene {
 
 #[test]
 fn the_real_panda_holds_still_on_the_shelf_without_touching_itself() {
-    let Some(robot) = panda::real() else {
-        eprintln!(
-            "SKIP the_real_panda_holds_still_on_the_shelf_without_touching_itself: no ../shared"
-        );
+    let test = "the_real_panda_holds_still_on_the_shelf_without_touching_itself";
+    if pomnetf_testkit::shared("assets/robots/panda/panda.urdf", test).is_none() {
         return;
-    };
+    }
+    let robot = panda::real().expect("the real Panda is there");
     let scene = scene(0.0005, Vec::new());
     let seg = segment(&robot, &[ready(0.0), ready(0.0)], &Isometry3::identity());
     let pose = seg["object_path"][0].clone();

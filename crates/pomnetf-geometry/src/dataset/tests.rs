@@ -109,3 +109,18 @@ fn datasets_record_and_apply_their_reachability() {
     let old: DatasetHeader = serde_json::from_value(json).unwrap();
     assert_eq!(old.reachability, crate::ALWAYS_REACHABLE);
 }
+
+#[test]
+fn the_config_checks_its_sampler_under_its_name() {
+    let cfg =
+        DatasetConfig { tuples_per_object: 10, seed: 1, sampler: PairSamplerConfig::default() };
+    assert_eq!(cfg.check(), Ok(()));
+    let bad = DatasetConfig {
+        sampler: PairSamplerConfig { near_fraction: 1.5, ..PairSamplerConfig::default() },
+        ..cfg.clone()
+    };
+    let err = bad.check().map_err(|e| e.within("data")).unwrap_err();
+    assert_eq!(err.path(), "data.sampler.near_fraction");
+    let none = DatasetConfig { tuples_per_object: 0, ..cfg };
+    assert_eq!(none.check().unwrap_err().path(), "tuples_per_object");
+}

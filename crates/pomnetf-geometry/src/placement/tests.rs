@@ -2,6 +2,7 @@ use std::f64::consts::{PI, TAU};
 use std::path::PathBuf;
 
 use approx::assert_relative_eq;
+use pomnetf_testkit::{box_obstacle, scene_toml};
 use proptest::prelude::{ProptestConfig, any, proptest};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -501,35 +502,17 @@ fn builtin_supports_lie_on_obstacles() {
 
 #[test]
 fn an_obstacle_marked_support_gives_its_top() {
-    let text = r#"
-schema = 1
-name = "boxes"
-[workspace]
-min = [0.0, -0.5, 0.0]
-max = [1.0, 0.5, 1.0]
-[robot]
-base_xyz = [0.0, 0.0, 0.0]
-[speed]
-d_min = 0.005
-d_max = 0.05
-s_const = 1.0
-[[obstacles]]
-name = "crate"
-kind = "box"
-size = [0.3, 0.2, 0.1]
-xyz = [0.5, 0.0, 0.05]
-rpy = [1.5707963267948966, 0.0, 0.4]
-support = true
-[[obstacles]]
-name = "drum"
-kind = "cylinder"
-radius = 0.1
-height = 0.4
-xyz = [0.5, 0.3, 0.2]
-support = true
-"#;
+    let crate_box = box_obstacle(
+        "crate",
+        [0.3, 0.2, 0.1],
+        [0.5, 0.0, 0.05],
+        "rpy = [1.5707963267948966, 0.0, 0.4]\nsupport = true\n",
+    );
+    let drum = "[[obstacles]]\nname = \"drum\"\nkind = \"cylinder\"\nradius = 0.1\nheight = 0.4\n\
+                xyz = [0.5, 0.3, 0.2]\nsupport = true\n";
+    let text = scene_toml("boxes", [0.0, -0.5, 0.0], [1.0, 0.5, 1.0], &(crate_box + drum));
     let scene =
-        Scene::from_toml_str(text, std::path::Path::new("boxes.toml"), std::path::Path::new("."))
+        Scene::from_toml_str(&text, std::path::Path::new("boxes.toml"), std::path::Path::new("."))
             .unwrap();
     assert_eq!(scene.supports.len(), 2);
     // The crate is rolled onto its side: its 0.3 x 0.1 face looks up, 0.1 above its center.

@@ -3,25 +3,17 @@
 use std::path::Path;
 
 use pomnetf_geometry::{CollisionModel, Error, MeshErrorKind, Object, Pose, Scene};
+use pomnetf_testkit::{box_obstacle, scene_toml};
 
-const GOOD: &str = r#"
-schema = 1
-name = "one_box"
-[workspace]
-min = [0.0, 0.0, 0.0]
-max = [1.0, 1.0, 1.0]
-[robot]
-base_xyz = [0.0, 0.0, 0.0]
-[speed]
-d_min = 0.005
-d_max = 0.05
-s_const = 1.0
-[[obstacles]]
-name = "block"
-kind = "box"
-size = [0.1, 0.2, 0.3]
-xyz = [0.5, 0.5, 0.5]
-"#;
+/// A scene of one box, `block`, 0.1 x 0.2 x 0.3 m at (0.5, 0.5, 0.5) in the unit cube.
+fn good() -> String {
+    scene_toml(
+        "one_box",
+        [0.0, 0.0, 0.0],
+        [1.0, 1.0, 1.0],
+        &box_obstacle("block", [0.1, 0.2, 0.3], [0.5, 0.5, 0.5], ""),
+    )
+}
 
 #[track_caller]
 fn check_scene_error(text: &str, want: &[&str]) {
@@ -37,20 +29,20 @@ fn check_scene_error(text: &str, want: &[&str]) {
 
 #[test]
 fn good_scene_parses() {
-    let scene = Scene::from_toml_str(GOOD, Path::new("good.toml"), Path::new(".")).unwrap();
+    let scene = Scene::from_toml_str(&good(), Path::new("good.toml"), Path::new(".")).unwrap();
     assert_eq!(scene.obstacles().len(), 1);
 }
 
 #[test]
 fn unknown_key() {
-    check_scene_error(&GOOD.replace("size = [0.1", "colour = \"red\"\nsize = [0.1"), &["colour"]);
-    check_scene_error(&GOOD.replace("d_min = 0.005", "dmin = 0.005"), &["dmin"]);
+    check_scene_error(&good().replace("size = [0.1", "colour = \"red\"\nsize = [0.1"), &["colour"]);
+    check_scene_error(&good().replace("d_min = 0.005", "dmin = 0.005"), &["dmin"]);
 }
 
 #[test]
 fn negative_box_size() {
     check_scene_error(
-        &GOOD.replace("size = [0.1, 0.2, 0.3]", "size = [0.1, -0.2, 0.3]"),
+        &good().replace("size = [0.1, 0.2, 0.3]", "size = [0.1, -0.2, 0.3]"),
         &["obstacles[0].size[1]", "-0.2", "positive"],
     );
 }
@@ -58,34 +50,34 @@ fn negative_box_size() {
 #[test]
 fn misplaced_and_missing_fields() {
     check_scene_error(
-        &GOOD.replace("size = [0.1, 0.2, 0.3]", "radius = 0.1"),
+        &good().replace("size = [0.1, 0.2, 0.3]", "radius = 0.1"),
         &["obstacles[0]", "radius"],
     );
     check_scene_error(
-        &GOOD
+        &good()
             .replace("kind = \"box\"", "kind = \"cylinder\"")
             .replace("size = [0.1, 0.2, 0.3]", "radius = 0.1"),
         &["obstacles[0].height", "missing"],
     );
     check_scene_error(
-        &GOOD.replace("kind = \"box\"", "kind = \"pyramid\""),
+        &good().replace("kind = \"box\"", "kind = \"pyramid\""),
         &["obstacles[0].kind", "pyramid"],
     );
     check_scene_error(
-        &GOOD.replace("max = [1.0, 1.0, 1.0]", "max = [1.0, 0.0, 1.0]"),
+        &good().replace("max = [1.0, 1.0, 1.0]", "max = [1.0, 0.0, 1.0]"),
         &["workspace.max[1]"],
     );
-    check_scene_error(&GOOD.replace("schema = 1", "schema = 2"), &["schema", "2"]);
-    check_scene_error(&GOOD.replace("d_max = 0.05", "d_max = 0.001"), &["speed.d_max", "0.001"]);
+    check_scene_error(&good().replace("schema = 1", "schema = 2"), &["schema", "2"]);
+    check_scene_error(&good().replace("d_max = 0.05", "d_max = 0.001"), &["speed.d_max", "0.001"]);
     check_scene_error(
-        &GOOD.replace("xyz = [0.5, 0.5, 0.5]", "xyz = [0.5, nan, 0.5]"),
+        &good().replace("xyz = [0.5, 0.5, 0.5]", "xyz = [0.5, nan, 0.5]"),
         &["obstacles[0].xyz[1]", "NaN"],
     );
 }
 
 #[test]
 fn missing_mesh_file() {
-    let text = GOOD.replace(
+    let text = good().replace(
         "kind = \"box\"\nsize = [0.1, 0.2, 0.3]",
         "kind = \"mesh\"\npath = \"meshes/vase.obj\"",
     );
@@ -126,7 +118,7 @@ fn nan_in_a_pose() {
 fn a_support_on_no_obstacle_is_refused() {
     // The block's top is the 0.1 x 0.2 rectangle at z = 0.65 around (0.5, 0.5).
     let with_support = |xyz: &str, size: &str| {
-        format!("{GOOD}\n[[supports]]\nname = \"shelf\"\nxyz = {xyz}\nsize = {size}\n")
+        format!("{}\n[[supports]]\nname = \"shelf\"\nxyz = {xyz}\nsize = {size}\n", good())
     };
     let parse = |text: &str| Scene::from_toml_str(text, Path::new("s.toml"), Path::new("."));
     let scene = parse(&with_support("[0.5, 0.5, 0.65]", "[0.1, 0.2]")).unwrap();
@@ -149,26 +141,27 @@ fn a_support_on_no_obstacle_is_refused() {
 #[test]
 fn an_obstacle_support_must_be_a_box_or_a_cylinder_facing_up() {
     check_scene_error(
-        &GOOD.replace(
+        &good().replace(
             "xyz = [0.5, 0.5, 0.5]",
             "xyz = [0.5, 0.5, 0.5]\nsupport = true\nrpy = [0.3, 0.0, 0.0]",
         ),
         &["obstacles[0].support", "tilted"],
     );
     check_scene_error(
-        &GOOD.replace(
+        &good().replace(
             "kind = \"box\"\nsize = [0.1, 0.2, 0.3]",
             "kind = \"sphere\"\nradius = 0.1\nsupport = true",
         ),
         &["obstacles[0].support", "box and cylinder"],
     );
     let text = format!(
-        "{GOOD}\n[[supports]]\nname = \"block\"\nxyz = [0.5, 0.5, 0.65]\nsize = [0.1, 0.2]\n"
+        "{}\n[[supports]]\nname = \"block\"\nxyz = [0.5, 0.5, 0.65]\nsize = [0.1, 0.2]\n",
+        good()
     )
     .replace("xyz = [0.5, 0.5, 0.5]", "xyz = [0.5, 0.5, 0.5]\nsupport = true");
     check_scene_error(&text, &["obstacles[0].support", "exists already"]);
     // A box upside down still has a top.
-    let text = GOOD.replace(
+    let text = good().replace(
         "xyz = [0.5, 0.5, 0.5]",
         "xyz = [0.5, 0.5, 0.5]\nsupport = true\nrpy = [3.141592653589793, 0.0, 0.0]",
     );
@@ -209,7 +202,7 @@ fn a_mesh_object_gets_rests() {
 fn regions_and_crossings_are_read_and_checked() {
     // The block's top (0.1 x 0.2 m at z = 0.65, world x 0.45-0.55, y 0.4-0.6) is the support.
     let with = |regions: &str| {
-        GOOD.replace("xyz = [0.5, 0.5, 0.5]", "xyz = [0.5, 0.5, 0.5]\nsupport = true") + regions
+        good().replace("xyz = [0.5, 0.5, 0.5]", "xyz = [0.5, 0.5, 0.5]\nsupport = true") + regions
     };
     let good = with(
         "[[regions]]\nname = \"top\"\nsupport = \"block\"\n\

@@ -12,16 +12,10 @@ fn repo_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// `../shared/assets/ycb` beside the repository, or `None` (and a loud note) when absent.
-fn shared_ycb() -> Option<PathBuf> {
-    let dir = repo_root().join("../shared/assets/ycb");
-    if dir.join("DETAILS.tsv").exists() {
-        Some(dir)
-    } else {
-        eprintln!(
-            "SKIPPED: {} not found; this test needs ../shared beside the repository",
-            dir.display()
-        );
-        None
-    }
+/// `../shared/assets/ycb` beside the repository, or `None` when absent (a skip, or a failure
+/// with `POMNETF_REQUIRE_SHARED=1`: see `pomnetf_testkit::shared`); `test` names the caller.
+#[track_caller]
+fn shared_ycb(test: &str) -> Option<PathBuf> {
+    pomnetf_testkit::shared("assets/ycb/DETAILS.tsv", test)?;
+    pomnetf_testkit::shared("assets/ycb", test)
 }

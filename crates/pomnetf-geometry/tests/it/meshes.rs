@@ -82,12 +82,12 @@ fn obj_groups_are_convex_pieces() {
 
 #[test]
 fn panda_stl_meshes_load() {
-    // Needs ../shared (the Panda's collision STLs); skips loudly without it.
-    let dir = crate::repo_root().join("../shared/assets/robots/panda/meshes/collision");
-    if !dir.exists() {
-        eprintln!("SKIPPED: {} not found; this test needs ../shared", dir.display());
+    // Needs ../shared (the Panda's collision STLs).
+    let Some(dir) =
+        pomnetf_testkit::shared("assets/robots/panda/meshes/collision", "panda_stl_meshes_load")
+    else {
         return;
-    }
+    };
     for name in ["link0", "link3", "hand", "finger"] {
         let object =
             Object::from_mesh_file(&dir.join(format!("{name}.stl")), &CollisionModel::ConvexHull)

@@ -44,7 +44,7 @@ fn details(dir: &std::path::Path) -> HashMap<String, ([Real; 3], [Real; 3])> {
 
 #[test]
 fn recentered_boxes_match_details() {
-    let Some(dir) = crate::shared_ycb() else { return };
+    let Some(dir) = crate::shared_ycb("recentered_boxes_match_details") else { return };
     let details = details(&dir);
     for name in MESHES {
         let object =
@@ -110,7 +110,7 @@ fn brute_force(
 
 #[test]
 fn posed_mesh_distances_match_brute_force() {
-    let Some(dir) = crate::shared_ycb() else { return };
+    let Some(dir) = crate::shared_ycb("posed_mesh_distances_match_brute_force") else { return };
     let world_from_box = Isometry3::from_parts(
         Translation3::new(0.0, 0.0, 0.0),
         UnitQuaternion::from_euler_angles(0.1, -0.2, 0.3),
@@ -182,7 +182,7 @@ fn posed_mesh_distances_match_brute_force() {
 
 #[test]
 fn real_meshes_rest_on_the_table() {
-    let Some(dir) = crate::shared_ycb() else { return };
+    let Some(dir) = crate::shared_ycb("real_meshes_rest_on_the_table") else { return };
     let scene = Scene::builtin("tabletop").unwrap();
     let cfg = pomnetf_geometry::RestConfig::default();
     for name in MESHES {

@@ -89,10 +89,11 @@ fn our_panda_matches_the_fk_reference_at_the_tool() {
 
 #[test]
 fn both_pandas_match_every_frame_of_the_fk_reference() {
-    let Some(dir) = panda::shared_dir() else {
-        eprintln!("SKIP both_pandas_match_every_frame_of_the_fk_reference: no ../shared");
+    let test = "both_pandas_match_every_frame_of_the_fk_reference";
+    if pomnetf_testkit::shared("assets/robots/panda/panda.urdf", test).is_none() {
         return;
-    };
+    }
+    let dir = panda::shared_dir().expect("the real Panda is there");
     let text = std::fs::read_to_string(dir.join("panda_fk_reference.txt")).unwrap();
     let references = parse_reference(&text);
     assert_eq!(references.len(), 30, "three configurations of ten frames");
@@ -209,10 +210,11 @@ fn broken_robots_are_errors() {
 
 #[test]
 fn the_real_pandas_meshes_load_as_hulls() {
-    let Some(robot) = panda::real() else {
-        eprintln!("SKIP the_real_pandas_meshes_load_as_hulls: no ../shared");
+    let test = "the_real_pandas_meshes_load_as_hulls";
+    if pomnetf_testkit::shared("assets/robots/panda/panda.urdf", test).is_none() {
         return;
-    };
+    }
+    let robot = panda::real().expect("the real Panda is there");
     for (i, name) in robot.link_names().iter().enumerate() {
         let n = robot.n_shapes(i);
         let expect = match *name {
