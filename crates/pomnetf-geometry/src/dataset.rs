@@ -2,7 +2,7 @@
 //!
 //! - [`generate`]: draws the tuples in parallel chunks, each with its own seeded RNG, so the
 //!   result depends on the seed only, never on the thread count.
-//! - [`write`] / [`read`]: safetensors with a JSON header in its metadata; writes are atomic
+//! - [`write()`] / [`read()`]: safetensors with a JSON header in its metadata; writes are atomic
 //!   (a temporary file in the same folder, synced, then renamed).
 
 use std::collections::HashMap;
@@ -283,7 +283,7 @@ pub fn write(path: &Path, dataset: &Dataset) -> Result<()> {
     crate::cache::write_atomic(path, &bytes).map_err(io)
 }
 
-/// Reads a dataset written by [`write`].
+/// Reads a dataset written by [`write()`].
 pub fn read(path: &Path) -> Result<Dataset> {
     let bytes =
         std::fs::read(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;

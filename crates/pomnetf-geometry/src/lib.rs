@@ -6,19 +6,19 @@ pub mod check;
 pub mod dataset;
 pub mod distance;
 pub mod error;
-pub mod field;
+mod field;
 mod format;
 pub mod load;
 pub mod math;
 pub mod object;
 mod parts;
 pub mod placement;
-pub mod pose;
+mod pose;
 pub mod progress;
-pub mod reach;
+mod reach;
 pub mod sample;
 pub mod scene;
-pub mod shape;
+mod shape;
 pub mod speed;
 
 /// parry3d (f64), whose shapes and boxes appear in this crate's API.

@@ -220,7 +220,7 @@ impl Rests {
         &self.faces
     }
 
-    /// The center of mass, object frame, meters ([`Object::center_of_mass`]).
+    /// The center of mass, object frame, meters ([`Object::center_of_mass`](crate::Object::center_of_mass)).
     pub fn center_of_mass(&self) -> Point3<Real> {
         self.com
     }

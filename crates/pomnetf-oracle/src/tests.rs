@@ -296,3 +296,15 @@ fn the_real_panda_holds_still_on_the_shelf_without_touching_itself() {
     let violations = check_plan(&two, &robot, &scene, &cube(), &OracleConfig::default());
     assert_eq!(violations, []);
 }
+
+#[test]
+fn the_config_checks_its_settings() {
+    assert_eq!(OracleConfig::default().check(), Ok(()));
+    let bad = OracleConfig { max_joint_step: 0.0, ..OracleConfig::default() };
+    assert_eq!(
+        bad.check().map_err(|e| e.within("oracle")).unwrap_err().path(),
+        "oracle.max_joint_step"
+    );
+    let bad = OracleConfig { rest_com_margin: f64::NAN, ..OracleConfig::default() };
+    assert_eq!(bad.check().unwrap_err().path(), "rest_com_margin");
+}

@@ -21,11 +21,11 @@ pub struct RestConfig {
     /// A placement puts the face this far above the support surface, meters, so a resting
     /// object's clearance to its support is `gap` (positive, not penetrating). Default: 0.001.
     pub gap: Real,
-    /// [`Rests::rest_of`] accepts the object's lowest point between 0 and this above the
+    /// [`Rests::rest_of`](super::Rests::rest_of) accepts the object's lowest point between 0 and this above the
     /// support's plane, meters; at least `gap`. Default: 0.003.
     pub height_tolerance: Real,
     /// Largest angle between a face's outward normal and the support's downward normal that
-    /// [`Rests::rest_of`] accepts, radians. Default: 0.02.
+    /// [`Rests::rest_of`](super::Rests::rest_of) accepts, radians. Default: 0.02.
     pub tilt_tolerance: Real,
     /// Hull facets whose normals differ by less than this are merged into one face, radians.
     /// Default: 0.01.
@@ -43,14 +43,14 @@ pub struct RestConfig {
     /// The center of mass's projection lies at least this far inside the support's rectangle,
     /// meters. Default: 0.005.
     pub edge_margin: Real,
-    /// Deepest overlap with the support's own obstacle that [`Rests::rest_of`] still counts as
+    /// Deepest overlap with the support's own obstacle that [`Rests::rest_of`](super::Rests::rest_of) still counts as
     /// touching, meters. Default: 1e-6.
     pub penetration_tolerance: Real,
     /// Segments per full turn of the tessellation of curved parts (cylinders, balls, capsules)
     /// in the hull; at least 8. Default: 32 (a multiple of 4, so a cylinder's points include its
     /// local +-x and +-y generators).
     pub curve_segments: usize,
-    /// Draws per wanted rest before [`Rests::sample`] gives up. Default: 200.
+    /// Draws per wanted rest before [`Rests::sample`](super::Rests::sample) gives up. Default: 200.
     pub sample_attempts: usize,
 }
 
