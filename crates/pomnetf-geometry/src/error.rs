@@ -24,10 +24,18 @@ pub enum Error {
     },
     /// A file is not well-formed for its format (TOML syntax, unknown keys, wrong types, OBJ/STL
     /// syntax). The message names the line and the key where the format gives them.
-    #[error("{}: {message}", path.display())]
+    #[error(
+        "{}: {}{message}",
+        path.display(),
+        entry.as_ref().map(|at| format!("in `{at}`: ")).unwrap_or_default()
+    )]
     Parse {
         /// The file, or `builtin:<name>` for embedded data.
         path: PathBuf,
+        /// The entry of a list of tables the error comes from, as a dotted path, followed by
+        /// its field where the parser names one (`obstacles[2].radius`); `None` where the
+        /// parser's message points at the key itself.
+        entry: Option<String>,
         /// What the parser said.
         message: String,
     },

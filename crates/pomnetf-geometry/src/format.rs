@@ -36,12 +36,9 @@ pub(crate) const SCHEMA: u32 = 1;
 /// an entry of a list of tables (a shape entry), that entry as a dotted path.
 pub(crate) fn parse<T: DeserializeOwned>(text: &str, source: &Path) -> Result<T> {
     toml::from_str(text).map_err(|e| {
+        let entry = e.span().and_then(|span| entry_at(text, span.start, e.message()));
         let message = e.to_string().trim_end().to_string();
-        let message = match e.span().and_then(|span| entry_at(text, span.start, e.message())) {
-            Some(at) => format!("in `{at}`: {message}"),
-            None => message,
-        };
-        Error::Parse { path: source.to_path_buf(), message }
+        Error::Parse { path: source.to_path_buf(), entry, message }
     })
 }
 
@@ -155,9 +152,13 @@ mod tests {
     fn an_error_in_an_entry_names_it() {
         let text = "schema = 1\n[[objects]]\nname = \"a\"\nsplit = \"seen\"\n\
                     parts = [{ kind = \"box\", size = [1.0, 1.0, 1.0] }, { kind = \"box\", radius = 1.0 }]\n";
-        let err = parse::<ManifestFile>(text, Path::new("m.toml")).unwrap_err().to_string();
+        let err = parse::<ManifestFile>(text, Path::new("m.toml")).unwrap_err();
+        assert!(
+            matches!(&err, Error::Parse { entry: Some(at), .. } if at == "objects[0].parts[1].radius"),
+            "{err:?}"
+        );
+        let err = err.to_string();
         assert!(err.starts_with("m.toml: in `objects[0].parts[1].radius`: "), "{err}");
-        assert!(err.contains("radius"), "{err}");
         let text = "schema = 1\n[[objects]]\nname = \"a\"\nsplit = \"seen\"\nparts = []\n\
                     [[objects]]\nname = \"b\"\nsplit = \"nowhere\"\nparts = []\n";
         let err = parse::<ManifestFile>(text, Path::new("m.toml")).unwrap_err().to_string();

@@ -125,6 +125,7 @@ fn load_obj(path: &Path) -> Result<TriangleMesh> {
         ignore_points: true,
     };
     let (models, _materials) = tobj::load_obj(path, &options).map_err(|e| Error::Parse {
+        entry: None,
         path: path.to_path_buf(),
         message: format!("not a readable OBJ file: {e}"),
     })?;
@@ -150,6 +151,7 @@ fn load_stl(path: &Path) -> Result<TriangleMesh> {
     let mut file = std::fs::File::open(path)
         .map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
     let stl = stl_io::read_stl(&mut file).map_err(|e| Error::Parse {
+        entry: None,
         path: path.to_path_buf(),
         message: format!("not a readable STL file: {e}"),
     })?;

@@ -38,6 +38,7 @@ pub(super) fn manifest() -> Result<&'static ManifestFile> {
         })
         .as_ref()
         .map_err(|message| Error::Parse {
+            entry: None,
             path: PathBuf::from(MANIFEST_SOURCE),
             message: message.clone(),
         })

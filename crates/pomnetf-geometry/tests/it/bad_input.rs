@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use pomnetf_geometry::{CollisionModel, Error, MeshErrorKind, Object, Pose, Scene};
+use pomnetf_geometry::{CollisionModel, Error, FieldErrorKind, MeshErrorKind, Object, Pose, Scene};
 use pomnetf_testkit::{box_obstacle, scene_toml};
 
 /// A scene of one box, `block`, 0.1 x 0.2 x 0.3 m at (0.5, 0.5, 0.5) in the unit cube.
@@ -248,5 +248,29 @@ fn regions_and_crossings_are_read_and_checked() {
     check_scene_error(
         &with(&(region("a", "") + "[[crossings]]\nbetween = [\"a\", \"a\"]\n")),
         &["crossings[0].between", "two different regions"],
+    );
+}
+
+#[test]
+fn errors_carry_typed_kinds() {
+    let parse = |text: &str| Scene::from_toml_str(text, Path::new("s.toml"), Path::new("."));
+    let err = parse(&good().replace("size = [0.1, 0.2, 0.3]", "size = [0.1, -0.2, 0.3]"));
+    assert!(
+        matches!(
+            &err,
+            Err(Error::InvalidField { field, kind: FieldErrorKind::NotPositive, .. })
+                if field == "obstacles[0].size[1]"
+        ),
+        "{err:?}"
+    );
+    let err = parse(&good().replace("kind = \"box\"", "kind = \"pyramid\""));
+    assert!(
+        matches!(&err, Err(Error::Parse { entry: Some(at), .. }) if at == "obstacles[0].kind"),
+        "{err:?}"
+    );
+    let err = parse(&good().replace("d_max = 0.05", "d_max = 0.001"));
+    assert!(
+        matches!(&err, Err(Error::InvalidField { kind: FieldErrorKind::NotAbove { bound, .. }, .. }) if *bound == 0.005),
+        "{err:?}"
     );
 }
