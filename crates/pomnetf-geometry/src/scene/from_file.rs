@@ -16,6 +16,7 @@ use crate::math::{Isometry3, Point3, Real, Translation3, UnitQuaternion, Vector3
 use crate::parts::{ShapeSpec, compound_aabb};
 use crate::shape::Primitive;
 
+/// Parses and checks a scene file's `text`; `source` names it in errors, `dir` resolves mesh paths.
 pub(crate) fn parse_scene(text: &str, source: &Path, dir: &Path) -> Result<Scene> {
     let file: SceneFile = format::parse(text, source)?;
     format::check_schema(source, file.schema)?;
