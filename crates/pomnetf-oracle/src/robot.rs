@@ -17,12 +17,18 @@
 //!
 //! The rotation of an `rpy` triple is R = Rz(yaw) Ry(pitch) Rx(roll).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
-use parry3d_f64::shape::{Capsule, SharedShape};
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use crate::error::{Error, MeshErrorKind, Result};
+use crate::error::{Error, Result};
+
+mod shapes;
+mod srdf;
+
+pub(crate) use shapes::LinkShape;
+use shapes::shape_of;
+pub use srdf::srdf_disabled_pairs;
 
 /// A robot as the oracle reads it from URDF text.
 #[derive(Debug, Clone)]
@@ -44,15 +50,6 @@ struct Link {
     parent: Option<usize>,
     joint: Option<JointModel>,
     shapes: Vec<LinkShape>,
-}
-
-/// A collision shape of a link, in the link frame.
-#[derive(Debug, Clone)]
-pub(crate) struct LinkShape {
-    /// `link_from_shape`.
-    pub(crate) link_from_shape: Isometry3<f64>,
-    /// The convex shape.
-    pub(crate) shape: SharedShape,
 }
 
 #[derive(Debug, Clone)]
@@ -458,22 +455,6 @@ impl OracleRobot {
     }
 }
 
-/// The link pairs of an SRDF's `<disable_collisions link1=".." link2=".."/>` elements.
-pub fn srdf_disabled_pairs(text: &str) -> Vec<(String, String)> {
-    let attribute = |element: &str, key: &str| -> Option<String> {
-        let at = element.find(&format!("{key}=\""))? + key.len() + 2;
-        let len = element[at..].find('"')?;
-        Some(element[at..at + len].to_string())
-    };
-    text.split("<disable_collisions")
-        .skip(1)
-        .filter_map(|rest| {
-            let element = &rest[..rest.find('>')?];
-            Some((attribute(element, "link1")?, attribute(element, "link2")?))
-        })
-        .collect()
-}
-
 /// R = Rz(yaw) Ry(pitch) Rx(roll).
 pub(crate) fn rpy_rotation(roll: f64, pitch: f64, yaw: f64) -> UnitQuaternion<f64> {
     UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw)
@@ -485,75 +466,6 @@ fn pose_of(p: &urdf_rs::Pose) -> Isometry3<f64> {
     let [x, y, z] = p.xyz.0;
     let [r, pi, ya] = p.rpy.0;
     Isometry3::from_parts(Translation3::new(x, y, z), rpy_rotation(r, pi, ya))
-}
-
-fn shape_of(
-    link: &str,
-    origin: &urdf_rs::Pose,
-    geometry: &urdf_rs::Geometry,
-    mesh_dir: Option<&Path>,
-) -> Result<LinkShape> {
-    let origin = pose_of(origin);
-    let (link_from_shape, shape) = match geometry {
-        urdf_rs::Geometry::Box { size } => {
-            (origin, SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0))
-        }
-        urdf_rs::Geometry::Sphere { radius } => (origin, SharedShape::ball(*radius)),
-        urdf_rs::Geometry::Cylinder { radius, length } => {
-            // parry's cylinder is along its y axis: turn y onto the link's z (Rx(+90 deg)).
-            let y_to_z =
-                UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
-            (
-                origin * Isometry3::from_parts(Translation3::identity(), y_to_z),
-                SharedShape::cylinder(length / 2.0, *radius),
-            )
-        }
-        urdf_rs::Geometry::Capsule { radius, length } => {
-            // `length` is the cylindrical part between the caps' centers, along z.
-            let h = length / 2.0;
-            let capsule =
-                Capsule::new(Point3::new(0.0, 0.0, -h), Point3::new(0.0, 0.0, h), *radius);
-            (origin, SharedShape::new(capsule))
-        }
-        urdf_rs::Geometry::Mesh { filename, scale } => {
-            let scale = scale.map(|s| s.0).unwrap_or([1.0; 3]);
-            let points = read_mesh(link, filename, mesh_dir)?;
-            let points: Vec<Point3<f64>> = points
-                .iter()
-                .map(|p| Point3::new(p[0] * scale[0], p[1] * scale[1], p[2] * scale[2]))
-                .collect();
-            let hull = SharedShape::convex_hull(&points).ok_or_else(|| Error::Mesh {
-                link: link.into(),
-                path: filename.into(),
-                kind: MeshErrorKind::NoHull,
-            })?;
-            (origin, hull)
-        }
-    };
-    Ok(LinkShape { link_from_shape, shape })
-}
-
-/// The vertices of the STL file `filename` under `mesh_dir`.
-fn read_mesh(link: &str, filename: &str, mesh_dir: Option<&Path>) -> Result<Vec<[f64; 3]>> {
-    let mesh_error =
-        |path: PathBuf, kind: MeshErrorKind| Error::Mesh { link: link.into(), path, kind };
-    let Some(dir) = mesh_dir else {
-        return Err(mesh_error(filename.into(), MeshErrorKind::NoFolder));
-    };
-    let path = if let Some(rest) = filename.strip_prefix("package://") {
-        // Drop the package name: the folder stands for the package.
-        dir.join(rest.split_once('/').map_or(rest, |(_, tail)| tail))
-    } else if let Some(rest) = filename.strip_prefix("file://") {
-        let p = PathBuf::from(rest);
-        if p.is_absolute() { p } else { dir.join(p) }
-    } else {
-        dir.join(filename)
-    };
-    let mut file =
-        std::fs::File::open(&path).map_err(|e| mesh_error(path.clone(), MeshErrorKind::Open(e)))?;
-    let mesh =
-        stl_io::read_stl(&mut file).map_err(|e| mesh_error(path.clone(), MeshErrorKind::Stl(e)))?;
-    Ok(mesh.vertices.iter().map(|v| [f64::from(v[0]), f64::from(v[1]), f64::from(v[2])]).collect())
 }
 
 #[cfg(test)]
