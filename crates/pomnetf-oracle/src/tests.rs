@@ -284,16 +284,27 @@ fn scene_sunk(depth: f64) -> Scene {
 
 #[test]
 fn the_real_panda_holds_still_on_the_shelf_without_touching_itself() {
-    let Some(robot) = panda::real() else {
-        eprintln!(
-            "SKIP the_real_panda_holds_still_on_the_shelf_without_touching_itself: no ../shared"
-        );
+    let test = "the_real_panda_holds_still_on_the_shelf_without_touching_itself";
+    if pomnetf_testkit::shared("assets/robots/panda/panda.urdf", test).is_none() {
         return;
-    };
+    }
+    let robot = panda::real().expect("the real Panda is there");
     let scene = scene(0.0005, Vec::new());
     let seg = segment(&robot, &[ready(0.0), ready(0.0)], &Isometry3::identity());
     let pose = seg["object_path"][0].clone();
     let two = plan(vec![seg.clone(), seg], vec![(pose, vec![ready(0.0), ready(0.0)])]);
     let violations = check_plan(&two, &robot, &scene, &cube(), &OracleConfig::default());
     assert_eq!(violations, []);
+}
+
+#[test]
+fn the_config_checks_its_settings() {
+    assert_eq!(OracleConfig::default().check(), Ok(()));
+    let bad = OracleConfig { max_joint_step: 0.0, ..OracleConfig::default() };
+    assert_eq!(
+        bad.check().map_err(|e| e.within("oracle")).unwrap_err().path(),
+        "oracle.max_joint_step"
+    );
+    let bad = OracleConfig { rest_com_margin: f64::NAN, ..OracleConfig::default() };
+    assert_eq!(bad.check().unwrap_err().path(), "rest_com_margin");
 }

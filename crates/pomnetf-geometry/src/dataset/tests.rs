@@ -6,7 +6,7 @@ fn small(seed: u64) -> Dataset {
     let objects =
         vec![Object::builtin("004_sugar_box").unwrap(), Object::builtin("025_mug").unwrap()];
     let cfg = DatasetConfig { tuples_per_object: 700, seed, sampler: PairSamplerConfig::default() };
-    generate(&scene, &objects, &AlwaysReachable, &cfg, false)
+    generate(&scene, &objects, &AlwaysReachable, &cfg, &crate::progress::Silent)
 }
 
 #[test]
@@ -91,8 +91,8 @@ fn datasets_record_and_apply_their_reachability() {
     let objects = vec![Object::builtin("004_sugar_box").unwrap()];
     let cfg =
         DatasetConfig { tuples_per_object: 600, seed: 5, sampler: PairSamplerConfig::default() };
-    let always = generate(&scene, &objects, &AlwaysReachable, &cfg, false);
-    let half = generate(&scene, &objects, &LeftHalf, &cfg, false);
+    let always = generate(&scene, &objects, &AlwaysReachable, &cfg, &crate::progress::Silent);
+    let half = generate(&scene, &objects, &LeftHalf, &cfg, &crate::progress::Silent);
     assert_eq!(always.header.reachability, crate::ALWAYS_REACHABLE);
     assert_eq!(half.header.reachability, "left-half");
     assert_eq!(always.starts, half.starts, "the same pairs, other speeds");
@@ -108,4 +108,19 @@ fn datasets_record_and_apply_their_reachability() {
     json.as_object_mut().unwrap().remove("reachability");
     let old: DatasetHeader = serde_json::from_value(json).unwrap();
     assert_eq!(old.reachability, crate::ALWAYS_REACHABLE);
+}
+
+#[test]
+fn the_config_checks_its_sampler_under_its_name() {
+    let cfg =
+        DatasetConfig { tuples_per_object: 10, seed: 1, sampler: PairSamplerConfig::default() };
+    assert_eq!(cfg.check(), Ok(()));
+    let bad = DatasetConfig {
+        sampler: PairSamplerConfig { near_fraction: 1.5, ..PairSamplerConfig::default() },
+        ..cfg.clone()
+    };
+    let err = bad.check().map_err(|e| e.within("data")).unwrap_err();
+    assert_eq!(err.path(), "data.sampler.near_fraction");
+    let none = DatasetConfig { tuples_per_object: 0, ..cfg };
+    assert_eq!(none.check().unwrap_err().path(), "tuples_per_object");
 }
