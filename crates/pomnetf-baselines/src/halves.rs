@@ -1,9 +1,13 @@
-//! Decouple's halves of both sampling baselines: each half planned by the same tree as the
+//! What the baselines share: the check of the settings they have in common with the field
+//! planner ([`check_planner_parts`]), and decouple's halves of both sampling baselines: each half planned by the same tree as the
 //! whole path, within the call's budgets of tree iterations and clearance queries
 //! ([`TreeHalves`], the baselines' [`HalfPaths`] for [`pomnetf_plan::PlanCall::carry`]).
 
 use pomnetf_geometry::Pose;
-use pomnetf_plan::{Budget, FailureReason, HalfPaths, PlanStats};
+use pomnetf_geometry::check::SettingError;
+use pomnetf_plan::{
+    Budget, FailureReason, HalfPaths, OManipConfig, PlanStats, PlanValidationConfig, RmpConfig,
+};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -106,4 +110,16 @@ impl<F: FnMut(&Pose, &Pose, usize, &mut ChaCha8Rng) -> Half> HalfPaths for TreeH
 /// The seed of the `k`-th tree of a call seeded `seed` (the first tree uses `seed` itself).
 pub(crate) fn derived_seed(seed: u64, k: u64) -> u64 {
     seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+}
+
+/// The parts every baseline's config shares with the field planner's: OManip, the validator,
+/// the smoother.
+pub(crate) fn check_planner_parts(
+    omanip: &OManipConfig,
+    validation: &PlanValidationConfig,
+    rmp: &RmpConfig,
+) -> Result<(), SettingError> {
+    omanip.check().map_err(|e| e.within("omanip"))?;
+    validation.check().map_err(|e| e.within("validation"))?;
+    rmp.check().map_err(|e| e.within("rmp"))
 }

@@ -51,10 +51,11 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
+use crate::halves::check_planner_parts;
 use crate::halves::{Half, TreeBudget, TreeHalves};
 use crate::navigation::{NavigationConfig, NavigationFunction};
 use crate::nn::PoseTree;
-use crate::rrt_connect::{check_planner_parts, shortcut_path};
+use crate::shortcut::shortcut_path;
 use crate::space::ObjectSpace;
 
 /// The JIST-based planner: a guided tree over object poses, then OManip.

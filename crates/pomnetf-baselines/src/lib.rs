@@ -7,16 +7,17 @@
 
 mod halves;
 pub mod jist;
-pub mod jist_arm;
-pub mod navigation;
-
-pub mod nn;
+mod jist_arm;
+mod navigation;
+mod nn;
 pub mod rrt_connect;
-pub mod space;
+mod shortcut;
+mod space;
 
 pub use jist::{Jist, JistConfig, JistPath};
 pub use jist_arm::{JistArm, JistArmConfig};
 pub use navigation::{NavigationConfig, NavigationFunction};
 pub use nn::PoseTree;
 pub use rrt_connect::{RrtConnect, RrtConnectConfig, RrtPath, RrtStop};
+pub use shortcut::shortcut_path;
 pub use space::ObjectSpace;

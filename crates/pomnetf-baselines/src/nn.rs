@@ -29,14 +29,14 @@ use kiddo::float::kdtree::KdTree;
 use pomnetf_geometry::{Pose, Real};
 
 /// Dimension of the embedding of [`embed`].
-pub const EMBED_DIM: usize = 7;
+pub(crate) const EMBED_DIM: usize = 7;
 
 /// Points per leaf of the k-d tree.
 const BUCKET: usize = 32;
 
 /// The embedding of `pose` (see the module docs): position in meters, then the canonical unit
 /// quaternion (`qw >= 0`) times `2 rot_weight` (m/rad).
-pub fn embed(pose: &Pose, rot_weight: Real) -> [Real; EMBED_DIM] {
+pub(crate) fn embed(pose: &Pose, rot_weight: Real) -> [Real; EMBED_DIM] {
     let q = pose.rotation().into_inner();
     let sign = if q.w < 0.0 { -1.0 } else { 1.0 };
     let s = 2.0 * rot_weight * sign;
@@ -45,7 +45,7 @@ pub fn embed(pose: &Pose, rot_weight: Real) -> [Real; EMBED_DIM] {
 
 /// Distance between two poses in the embedding, minimized over the sign of the quaternion,
 /// meters: `sqrt(|dp|^2 + (2 rot_weight)^2 min(|qa - qb|^2, |qa + qb|^2))`.
-pub fn embedding_distance(a: &Pose, b: &Pose, rot_weight: Real) -> Real {
+pub(crate) fn embedding_distance(a: &Pose, b: &Pose, rot_weight: Real) -> Real {
     let (ea, eb) = (embed(a, rot_weight), embed(b, rot_weight));
     squared(&ea, &eb, 1.0).min(squared(&ea, &eb, -1.0)).sqrt()
 }

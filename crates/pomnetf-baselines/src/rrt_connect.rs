@@ -40,8 +40,10 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
+use crate::halves::check_planner_parts;
 use crate::halves::{Half, TreeBudget, TreeHalves};
 use crate::nn::PoseTree;
+use crate::shortcut::shortcut_path;
 use crate::space::ObjectSpace;
 use pomnetf_plan::{PlanCall, PlanTail};
 
@@ -152,18 +154,6 @@ impl RrtConnectConfig {
         check::at_least("max_clearance_queries", self.max_clearance_queries, 1)?;
         check_planner_parts(&self.omanip, &self.validation, &self.rmp)
     }
-}
-
-/// The parts every baseline's config shares with the field planner's: OManip, the validator,
-/// the smoother.
-pub(crate) fn check_planner_parts(
-    omanip: &OManipConfig,
-    validation: &PlanValidationConfig,
-    rmp: &RmpConfig,
-) -> Result<(), SettingError> {
-    omanip.check().map_err(|e| e.within("omanip"))?;
-    validation.check().map_err(|e| e.within("validation"))?;
-    rmp.check().map_err(|e| e.within("rmp"))
 }
 
 impl RrtConnect {
@@ -362,56 +352,6 @@ pub fn object_path_within(
     unconnected(RrtStop::IterationLimit, max_iterations, &trees, gap)
 }
 
-/// Random shortcuts of `path` (see the module docs), `cfg.shortcut_attempts` of them or until
-/// `deadline`; the ends stay. Returns the number accepted.
-pub fn shortcut(
-    space: &ObjectSpace<'_, '_>,
-    path: &mut Vec<Pose>,
-    cfg: &RrtConnectConfig,
-    rng: &mut impl Rng,
-    deadline: Instant,
-) -> usize {
-    shortcut_path(space, path, cfg.shortcut_attempts, cfg.safe_clearance, rng, deadline)
-}
-
-/// [`shortcut`] with its settings given: `attempts` random shortcuts that shorten the path and
-/// keep at least the smaller of `safe_clearance` and the smallest clearance of the stretch
-/// they replace.
-pub fn shortcut_path(
-    space: &ObjectSpace<'_, '_>,
-    path: &mut Vec<Pose>,
-    attempts: usize,
-    safe_clearance: Real,
-    rng: &mut impl Rng,
-    deadline: Instant,
-) -> usize {
-    let metric = *space.metric();
-    // The smallest clearance of each edge (0 for one that does not check: it is never kept
-    // for its clearance).
-    let mut clearance: Vec<Real> =
-        path.windows(2).map(|w| space.motion(&w[0], &w[1]).unwrap_or(0.0)).collect();
-    let mut accepted = 0;
-    for attempt in 0..attempts {
-        if path.len() < 3 || space.spent() || (attempt % 8 == 0 && Instant::now() > deadline) {
-            break;
-        }
-        let i = rng.random_range(0..path.len() - 2);
-        let j = rng.random_range(i + 2..path.len());
-        let old: Real = path[i..=j].windows(2).map(|w| metric.distance(&w[0], &w[1])).sum();
-        if metric.distance(&path[i], &path[j]) >= old - 1e-9 {
-            continue;
-        }
-        let keep =
-            clearance[i..j].iter().copied().fold(Real::INFINITY, Real::min).min(safe_clearance);
-        if let Some(c) = space.motion(&path[i], &path[j]).filter(|c| *c >= keep) {
-            path.drain(i + 1..j);
-            clearance.splice(i..j, [c]);
-            accepted += 1;
-        }
-    }
-    accepted
-}
-
 /// A tree of poses with parents.
 #[derive(Debug)]
 struct Tree {
@@ -523,6 +463,18 @@ fn sample(
     }
     let on_arc = start.interpolate(goal, rng.random());
     Pose { x: uniform.x, y: uniform.y, z: uniform.z, ..on_arc }
+}
+
+/// Random shortcuts of `path` (see the module docs), `cfg.shortcut_attempts` of them or until
+/// `deadline`; the ends stay. Returns the number accepted.
+pub fn shortcut(
+    space: &ObjectSpace<'_, '_>,
+    path: &mut Vec<Pose>,
+    cfg: &RrtConnectConfig,
+    rng: &mut impl Rng,
+    deadline: Instant,
+) -> usize {
+    shortcut_path(space, path, cfg.shortcut_attempts, cfg.safe_clearance, rng, deadline)
 }
 
 #[cfg(test)]

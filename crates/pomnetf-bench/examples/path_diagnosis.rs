@@ -13,6 +13,7 @@
 use std::path::PathBuf;
 
 use pomnetf_baselines::rrt_connect::{object_path as rrt_path, shortcut};
+
 use pomnetf_baselines::{ObjectSpace, RrtConnectConfig};
 use pomnetf_bench::profile::{Method, Profile};
 use pomnetf_bench::replay::{method_field, object_rests, table_grasps};
