@@ -11,10 +11,9 @@ use candle_nn::VarMap;
 use safetensors::{Dtype, SafeTensors, tensor::TensorView};
 use serde::{Deserialize, Serialize};
 
-use crate::config::ModelConfig;
+use crate::config::{ModelConfig, TrainConfig, Variant};
 use crate::error::{Error, Result};
 use crate::model::{PoseNormalization, TimeFieldNet};
-use crate::train::{TrainConfig, Variant};
 
 /// Weights file name inside a checkpoint folder.
 pub const WEIGHTS_FILE: &str = "field.safetensors";

@@ -14,6 +14,18 @@
 //!
 //! Cargo feature `mimalloc`: [`alloc::retain_freed_memory`] for programs (and benches) that use
 //! mimalloc as their global allocator.
+//!
+//! # Layout
+//!
+//! The files build on each other bottom-up; a file uses only the ones above it:
+//!
+//! 1. [`error`]; [`config`]: the architecture and training settings (plain serde structs).
+//! 2. `fused` (private): the hand-written elementwise kernels; [`mlp`]: the MLPs and their
+//!    reverse passes; [`pointnet`]: the shape encoder; [`convert`]: geometry into tensors.
+//! 3. [`model`]: the network T(p_s, p_g); [`loss`]: the losses on its output.
+//! 4. [`checkpoint`]: a trained network on disk.
+//! 5. [`train`]: the training loop (writes checkpoints); [`eval`]: the f32 evaluator (reads
+//!    them).
 #![warn(missing_docs)]
 
 #[cfg(feature = "mimalloc")]

@@ -12,10 +12,10 @@ use pomnetf_geometry::{PoseMetric, Scene};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use crate::checkpoint::{self, CheckpointMeta};
-use crate::config::ModelConfig;
+pub use crate::config::{TrainConfig, Variant};
 use crate::convert::{PairBatch, SpeedTargets};
 use crate::error::{Error, Result};
 use crate::loss;
@@ -24,99 +24,6 @@ use crate::pointnet::ShapeInput;
 
 /// The rollback guard halves the learning rate at most down to this share of the schedule's.
 const MIN_LR_SCALE: f64 = 0.125;
-
-/// The loss a field is trained with.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Variant {
-    /// Eq. 12 plus `dirichlet_eps` times the Dirichlet energy (Eq. 14), progressive schedule.
-    PomNetf,
-    /// Eq. 12 alone (NTFields).
-    Ntfields,
-    /// Eq. 12 on the viscous speed (the Laplacian of tau, weight `viscosity`), progressive
-    /// schedule (P-NTFields).
-    PNtfields,
-}
-
-impl Variant {
-    /// Whether the progressive speed schedule applies (POM-NeTF and P-NTFields).
-    pub fn is_progressive(self) -> bool {
-        matches!(self, Variant::PomNetf | Variant::PNtfields)
-    }
-}
-
-/// Training settings, from the `[train]` table of a config; every default is documented.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct TrainConfig {
-    /// The loss. Default: pom-netf.
-    pub variant: Variant,
-    /// The architecture.
-    pub model: ModelConfig,
-    /// Optimizer steps. Default: 4000.
-    pub steps: usize,
-    /// Wall-clock budget in seconds; training stops at whichever of `steps` and this comes
-    /// first. Default: 290 (so that data, training and validation of the quick default fit in 5 minutes).
-    pub max_seconds: f64,
-    /// Pairs per step. Default: 1000.
-    pub batch_size: usize,
-    /// Initial learning rate. Default: 1e-3.
-    pub lr: f64,
-    /// Learning rate at the end of the run (cosine decay over the run's share, see
-    /// [`run_share`]). Default: 1e-4.
-    pub lr_final: f64,
-    /// AdamW weight decay. Default: 0.0.
-    pub weight_decay: f64,
-    /// Weight eps of the Dirichlet energy (pom-netf only). Default: 1e-3.
-    pub dirichlet_eps: f64,
-    /// Weight gamma of the Laplacian of tau in the viscous speed (p-ntfields only), in the
-    /// metric's units (m^2). Default: 1e-3 (P-NTFields).
-    pub viscosity: f64,
-    /// Progressive schedule: the target is `alpha S* + (1 - alpha) s_const`, alpha rising
-    /// linearly from `alpha_start` to 1 over the first `alpha_ramp` share of the run (of its
-    /// steps or its seconds, whichever is further along: [`run_share`]).
-    /// Default: 0.5 (ntfields ignores it and uses 1).
-    pub alpha_start: f64,
-    /// Share of the run over which alpha rises. Default: 0.5.
-    pub alpha_ramp: f64,
-    /// Share of the tuples held out for validation. Default: 0.05.
-    pub validation_fraction: f64,
-    /// Steps between checkpoints (and validations). Default: 500.
-    pub checkpoint_every: usize,
-    /// Rollback guard: once alpha has reached 1, the mean loss over `guard_window` steps may
-    /// grow at most by this factor over the previous window, or the previous state is restored
-    /// and the learning rate halved (down to 1/8 of the schedule's). Non-finite losses always
-    /// roll back. Default: 1.2 (P-NTFields).
-    pub rollback_factor: f64,
-    /// Steps per rollback window. Default: 100.
-    pub guard_window: usize,
-    /// Seed of batching and validation split. Default: 0.
-    pub seed: u64,
-}
-
-impl Default for TrainConfig {
-    fn default() -> TrainConfig {
-        TrainConfig {
-            variant: Variant::PomNetf,
-            model: ModelConfig::default(),
-            steps: 4000,
-            max_seconds: 290.0,
-            batch_size: 1000,
-            lr: 1e-3,
-            lr_final: 1e-4,
-            weight_decay: 0.0,
-            dirichlet_eps: 1e-3,
-            viscosity: 1e-3,
-            alpha_start: 0.5,
-            alpha_ramp: 0.5,
-            validation_fraction: 0.05,
-            checkpoint_every: 500,
-            rollback_factor: 1.2,
-            guard_window: 100,
-            seed: 0,
-        }
-    }
-}
 
 /// The training loss of `cfg.variant` on one batch, a scalar.
 pub fn variant_loss(

@@ -17,14 +17,14 @@
 use std::cell::RefCell;
 
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
-use parry3d_f64::query;
-use parry3d_f64::shape::{Shape, SharedShape};
+use parry3d_f64::shape::SharedShape;
 use pomnetf_geometry::math::{Isometry3, Real};
 use pomnetf_geometry::{Object, Scene};
 use serde::Deserialize;
 
 use crate::fk::fk_into;
-use crate::robot::Robot;
+use crate::robot::{LinkShape, Robot};
+use crate::touch::touches;
 
 /// Settings of the collision checks.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -227,7 +227,7 @@ impl Placed {
         &self,
         robot: &'r Robot,
         k: usize,
-    ) -> impl Iterator<Item = (&(Isometry3<Real>, Aabb), &'r crate::robot::LinkShape)> {
+    ) -> impl Iterator<Item = (&(Isometry3<Real>, Aabb), &'r LinkShape)> {
         self.shapes[self.first[k]..self.first[k + 1]].iter().zip(&robot.frames()[k].shapes)
     }
 
@@ -387,76 +387,6 @@ pub(crate) fn shape_hits_scene(
         let o = &obstacles[leaf];
         touches(world_from_shape, shape, &o.world_from_shape, &o.shape, margin)
     })
-}
-
-/// True when some shape of link `a` touches some shape of link `b` (frames in a common frame).
-fn links_touch(
-    robot: &Robot,
-    frames: &[Isometry3<Real>],
-    a: usize,
-    b: usize,
-    margin: Real,
-) -> bool {
-    let fa = &robot.frames()[a];
-    let fb = &robot.frames()[b];
-    for sa in &fa.shapes {
-        let pa = frames[a] * sa.link_from_shape;
-        let aabb_a = sa.shape.compute_aabb(&pa).loosened(margin);
-        for sb in &fb.shapes {
-            let pb = frames[b] * sb.link_from_shape;
-            if !aabb_a.intersects(&sb.shape.compute_aabb(&pb)) {
-                continue;
-            }
-            if touches(&pa, &sa.shape, &pb, &sb.shape, margin) {
-                return true;
-            }
-        }
-    }
-    false
-}
-
-/// True when the shapes overlap (margin 0) or are closer than `margin`. A pair parry cannot
-/// test counts as touching (conservative); no such pair arises from convex shapes and
-/// compounds of them.
-fn touches(
-    pose_a: &Isometry3<Real>,
-    a: &SharedShape,
-    pose_b: &Isometry3<Real>,
-    b: &SharedShape,
-    margin: Real,
-) -> bool {
-    if margin <= 0.0 {
-        let res = query::intersection_test(pose_a, a.as_ref() as &dyn Shape, pose_b, b.as_ref());
-        debug_assert!(res.is_ok(), "parry tests every pair of convex shapes");
-        return res.unwrap_or(true);
-    }
-    pomnetf_geometry::distance::shapes_signed_distance(pose_a, a, pose_b, b) < margin
-}
-
-/// The self-collision pairs of a robot: links with shapes, of different rigid bodies that are
-/// not adjacent (one joint apart), and that do not touch at the home configuration.
-pub(crate) fn default_self_pairs(robot: &Robot) -> Vec<(usize, usize)> {
-    let frames_data = robot.frames();
-    let mut frames = vec![Isometry3::identity(); robot.n_frames()];
-    fk_into(robot, &robot.home(), &mut frames);
-    let body_parent = |body: usize| frames_data[body].parent.map(|p| frames_data[p].body);
-    let mut res = Vec::new();
-    for a in 0..frames_data.len() {
-        for b in a + 1..frames_data.len() {
-            if frames_data[a].shapes.is_empty() || frames_data[b].shapes.is_empty() {
-                continue;
-            }
-            let (ba, bb) = (frames_data[a].body, frames_data[b].body);
-            if ba == bb || body_parent(ba) == Some(bb) || body_parent(bb) == Some(ba) {
-                continue;
-            }
-            if links_touch(robot, &frames, a, b, 0.0) {
-                continue;
-            }
-            res.push((a, b));
-        }
-    }
-    res
 }
 
 /// The world bounding box of the robot's shapes at `frames` in `scene`.

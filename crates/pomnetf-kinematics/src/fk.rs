@@ -11,7 +11,8 @@
 use nalgebra::Matrix6xX;
 use pomnetf_geometry::math::{Isometry3, Real};
 
-use crate::robot::Robot;
+use crate::model::place_frames;
+use crate::robot::{Joint, JointKind, Robot};
 
 /// `base_from_frame` of every frame of `robot` at configuration `q`, into `out`.
 ///
@@ -21,18 +22,7 @@ use crate::robot::Robot;
 pub fn fk_into(robot: &Robot, q: &[Real], out: &mut [Isometry3<Real>]) {
     assert_eq!(q.len(), robot.dof(), "q has one value per chain joint");
     assert_eq!(out.len(), robot.n_frames(), "one output pose per frame");
-    let frames = robot.frames();
-    let joints = robot.joints();
-    out[0] = Isometry3::identity();
-    for k in 1..frames.len() {
-        let frame = &frames[k];
-        let parent = frame.parent.expect("only the base has no parent");
-        let mut local = frame.parent_from_origin;
-        if let Some(j) = frame.joint {
-            local *= joints[j].kind.motion(&joints[j].axis, q[j]);
-        }
-        out[k] = out[parent] * local;
-    }
+    place_frames(robot.frames(), robot.joints(), q, out);
 }
 
 /// `base_from_frame` of every frame at `q`, as a new vector (see [`fk_into`]).
@@ -108,13 +98,12 @@ pub(crate) fn chain_jacobian_into(
 
 #[inline]
 fn write_column(
-    joint: &crate::robot::Joint,
+    joint: &Joint,
     base_from_frame: &Isometry3<Real>,
     tool: &nalgebra::Vector3<Real>,
     out: &mut Matrix6xX<Real>,
     column: usize,
 ) {
-    use crate::robot::JointKind;
     let axis = base_from_frame.rotation * joint.axis.into_inner();
     let (linear, angular) = match joint.kind {
         JointKind::Revolute | JointKind::Continuous => {

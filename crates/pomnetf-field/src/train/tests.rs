@@ -1,4 +1,5 @@
 use super::*;
+use crate::config::ModelConfig;
 use crate::convert::PairBatch;
 use pomnetf_geometry::dataset::{DatasetConfig, generate};
 use pomnetf_geometry::math::{Isometry3, Point3};
