@@ -103,7 +103,7 @@ fn main() -> anyhow::Result<()> {
         &scene,
         &ReachConfig::default(),
         &run.join("cache/reach"),
-        false,
+        &pomnetf_geometry::progress::Silent,
     )?;
     let objects: Vec<Object> =
         cases.objects.iter().map(|o| Object::builtin(&o.name)).collect::<Result<_, _>>()?;

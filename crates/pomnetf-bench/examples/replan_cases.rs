@@ -51,7 +51,7 @@ fn main() -> anyhow::Result<()> {
         &scene,
         &ReachConfig::default(),
         &dir.join("cache").join("reach"),
-        false,
+        &pomnetf_geometry::progress::Silent,
     )?;
     let objects: Vec<Object> =
         cases.objects.iter().map(|o| Object::builtin(&o.name)).collect::<Result<_, _>>()?;

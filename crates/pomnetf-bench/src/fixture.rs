@@ -99,7 +99,10 @@ pub fn trained_field(
     }
     std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
     let (data, _) = dataset_for(scene, objects, reach, data_cfg, &dir.join(DATA_FILE), progress)?;
-    let report = train(scene, &data, train_cfg, dir, resume, progress)?;
+    let bars = crate::progress::Bars::new();
+    let observer: &dyn pomnetf_geometry::progress::Progress =
+        if progress { &bars } else { &pomnetf_geometry::progress::Silent };
+    let report = train(scene, &data, train_cfg, dir, resume, observer)?;
     Ok(TrainedField { dir: dir.to_path_buf(), report: Some(report) })
 }
 

@@ -341,6 +341,9 @@ pub fn table_reach(
     progress: bool,
 ) -> anyhow::Result<ReachMap> {
     let cfg = ReachConfig::default();
+    let bars = crate::progress::Bars::new();
+    let progress: &dyn pomnetf_geometry::progress::Progress =
+        if progress { &bars } else { &pomnetf_geometry::progress::Silent };
     let (map, _) = ReachMap::load_or_build(robot, scene, &cfg, &reach_dir(run_dir), progress)?;
     Ok(map)
 }

@@ -6,8 +6,8 @@ use std::time::Instant;
 
 use candle_core::{DType, Device, Tensor, Var};
 use candle_nn::{AdamW, Optimizer, ParamsAdamW, VarMap};
-use indicatif::{ProgressBar, ProgressStyle};
 use pomnetf_geometry::dataset::Dataset;
+use pomnetf_geometry::progress::Progress;
 use pomnetf_geometry::{PoseMetric, Scene};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -94,14 +94,15 @@ pub struct TrainReport {
 
 /// Trains a field on `data` (generated for `scene`) into the checkpoint folder `out_dir`.
 /// With `resume`, continues from the checkpoint there, which must have the same architecture
-/// and variant.
+/// and variant. Each step advances `progress` by one (of `cfg.steps`); every 10 steps it notes
+/// the loss.
 pub fn train(
     scene: &Scene,
     data: &Dataset,
     cfg: &TrainConfig,
     out_dir: &Path,
     resume: bool,
-    progress: bool,
+    progress: &dyn Progress,
 ) -> Result<TrainReport> {
     check_config(cfg)?;
     if data.is_empty() {
@@ -180,14 +181,8 @@ pub fn train(
     let s_const = data.header.s_const;
     let floor = 0.5 * data.header.s_const * data.header.d_min / data.header.d_max;
 
-    let bar = if progress { ProgressBar::new(cfg.steps as u64) } else { ProgressBar::hidden() };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "train [{elapsed_precise}] {wide_bar} {pos}/{len} steps {msg}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar.set_position(start_step as u64);
+    progress.start("train", cfg.steps as u64);
+    progress.advance(start_step as u64);
     let started = Instant::now();
     let mut lr_scale = 1.0;
     let mut snapshot = snapshot_of(&params)?;
@@ -232,7 +227,7 @@ pub fn train(
         }
         opt.backward_step(&loss)?;
         step += 1;
-        bar.inc(1);
+        progress.advance(1);
         window_sum += value;
         window_n += 1;
         if window_n == cfg.guard_window {
@@ -253,7 +248,7 @@ pub fn train(
         let seconds = seconds_before + started.elapsed().as_secs_f64();
         if step % 10 == 0 {
             log.push(LogRow { step, seconds, loss: value, lr, alpha });
-            bar.set_message(format!(
+            progress.note(&format!(
                 "loss {value:.4}, {:.1} steps/s",
                 (step - start_step) as f64 / started.elapsed().as_secs_f64()
             ));
@@ -262,7 +257,7 @@ pub fn train(
             save_all(out_dir, &varmap, &meta_of(cfg, &net, scene, data, step, seconds), &log)?;
         }
     }
-    bar.finish_and_clear();
+    progress.finish();
     let seconds = seconds_before + started.elapsed().as_secs_f64();
     save_all(out_dir, &varmap, &meta_of(cfg, &net, scene, data, step, seconds), &log)?;
     let validation = validate(&net, &shapes, data, val_idx, &metric)?;

@@ -63,14 +63,10 @@ pub enum Error {
         /// Why it is refused.
         reason: String,
     },
-    /// A cache file that is not one this version wrote.
-    #[error("{}: {reason}", path.display())]
-    Cache {
-        /// The cache file.
-        path: PathBuf,
-        /// What is wrong with it.
-        reason: String,
-    },
+    /// A cache file that cannot be used as asked (missing, unreadable, of another schema or
+    /// stale), naming the file and why.
+    #[error(transparent)]
+    Cache(#[from] pomnetf_geometry::cache::CacheError),
 }
 
 /// What is wrong with a URDF element.

@@ -78,7 +78,7 @@ use crate::error::Result;
 mod cache;
 mod surface;
 
-pub use cache::{CacheStatus, CachedGrasps, cache_key, cache_path};
+pub use cache::{CachedGrasps, cache_key, cache_path};
 
 use surface::Surface;
 

@@ -17,11 +17,12 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use parry3d_f64::shape::SharedShape;
+use pomnetf_geometry::cache::{Artefact, CacheError, Miss, Stamp, Status, file_stem};
 use pomnetf_geometry::math::{
     Isometry3, Point3, Real, Rotation3, Translation3, UnitQuaternion, Vector3,
 };
+use pomnetf_geometry::progress::Progress;
 use pomnetf_geometry::{Pose, Reachability, Scene};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -34,8 +35,11 @@ use crate::fk::fk;
 use crate::ik::{IkConfig, IkWorkspace, solve_with};
 use crate::robot::{Robot, digest_hex};
 
-/// The first line of a cache file.
-const MAGIC: &str = "pomnetf-reach 1";
+/// The first line of a cache file is this word and the file's schema.
+const MAGIC: &str = "pomnetf-reach";
+
+/// The schema of the map files (`docs/formats.md`).
+const SCHEMA: u32 = 1;
 
 /// Settings of a reachability map.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -110,20 +114,6 @@ pub struct CacheKey {
     pub config_digest: String,
 }
 
-/// What [`ReachMap::load_or_build`] did.
-#[derive(Debug, Clone, PartialEq)]
-pub enum CacheStatus {
-    /// The cache file was valid and read.
-    Hit,
-    /// There was no cache file; the map was built and written.
-    Built,
-    /// The cache file was stale or unreadable; the map was rebuilt and the file replaced.
-    Rebuilt {
-        /// What differed (`robot`, `scene`, `resolution`, `settings`) or why it was unreadable.
-        reason: String,
-    },
-}
-
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Header {
@@ -136,13 +126,13 @@ struct Header {
 }
 
 impl ReachMap {
-    /// Builds the map of `robot` in `scene` (see the module docs); `progress` shows a bar on
-    /// stderr when it is a terminal.
+    /// Builds the map of `robot` in `scene` (see the module docs), reporting one unit of
+    /// `progress` per row of the grid.
     pub fn build(
         robot: &Robot,
         scene: &Scene,
         cfg: &ReachConfig,
-        progress: bool,
+        progress: &dyn Progress,
     ) -> Result<ReachMap> {
         check_config(cfg)?;
         let started = Instant::now();
@@ -159,11 +149,7 @@ impl ReachMap {
         let rotations = approach_rotations(cfg.directions);
         let base_from_world = scene.world_from_base.inverse();
         let rows = dims[1] * dims[2];
-        let bar = if progress { ProgressBar::new(rows as u64) } else { ProgressBar::hidden() };
-        bar.set_style(
-            ProgressStyle::with_template("reach map {bar:40} {pos}/{len} rows, {eta} left")
-                .expect("a valid template"),
-        );
+        progress.start("reach map rows", rows as u64);
         let (tool_body, wrist) = tool_body_and_wrist(robot);
         let ctx = RowCtx {
             robot,
@@ -179,9 +165,9 @@ impl ReachMap {
         let mut values = vec![0u8; dims[0] * rows];
         values.par_chunks_mut(dims[0]).enumerate().for_each(|(row, out)| {
             ctx.row(row, dims[1], out);
-            bar.inc(1);
+            progress.advance(1);
         });
-        bar.finish_and_clear();
+        progress.finish();
         Ok(ReachMap {
             lookup: cfg.lookup,
             min: ws.mins,
@@ -194,31 +180,23 @@ impl ReachMap {
     }
 
     /// The map from the cache file for this robot and scene in `cache_dir`, or built (and
-    /// written there atomically) when the file is missing, stale or unreadable.
+    /// written there atomically) when the file is missing, stale or unreadable; the status
+    /// says which, and for a replaced file why (`stale: resolution changed`).
     pub fn load_or_build(
         robot: &Robot,
         scene: &Scene,
         cfg: &ReachConfig,
         cache_dir: &Path,
-        progress: bool,
-    ) -> Result<(ReachMap, CacheStatus)> {
+        progress: &dyn Progress,
+    ) -> Result<(ReachMap, Status)> {
         check_config(cfg)?;
-        let path = ReachMap::cache_path(robot, scene, cache_dir);
-        let wanted = cache_key(robot, scene, cfg);
-        let status = if path.exists() {
-            match ReachMap::read(&path) {
-                Ok(mut map) if map.key == wanted => {
-                    map.lookup = cfg.lookup;
-                    return Ok((map, CacheStatus::Hit));
-                }
-                Ok(map) => CacheStatus::Rebuilt { reason: stale_reason(&map.key, &wanted) },
-                Err(e) => CacheStatus::Rebuilt { reason: format!("unreadable: {e}") },
-            }
-        } else {
-            CacheStatus::Built
-        };
-        let map = ReachMap::build(robot, scene, cfg, progress)?;
-        map.write(&path)?;
+        let artefact = ReachMap::artefact(robot, scene, cfg, cache_dir);
+        let (mut map, status) = artefact.get_or_make(
+            decode,
+            || ReachMap::build(robot, scene, cfg, progress),
+            |_, map: &ReachMap| map.encode(),
+        )?;
+        map.lookup = cfg.lookup;
         Ok((map, status))
     }
 
@@ -231,29 +209,47 @@ impl ReachMap {
         cache_dir: &Path,
     ) -> Result<ReachMap> {
         check_config(cfg)?;
-        let path = ReachMap::cache_path(robot, scene, cache_dir);
-        let mut map = ReachMap::read(&path)?;
-        let wanted = cache_key(robot, scene, cfg);
-        if map.key != wanted {
-            let reason = format!("stale: {}", stale_reason(&map.key, &wanted));
-            return Err(Error::Cache { path, reason });
-        }
+        let mut map = ReachMap::artefact(robot, scene, cfg, cache_dir).load(decode)?;
         map.lookup = cfg.lookup;
         Ok(map)
     }
 
-    /// The cache file of a robot and scene in `cache_dir`: `reach-<scene>-<robot>.bin`.
+    /// The cache file of a robot and scene in `cache_dir`: `reach-<scene>-<robot>.bin`, the
+    /// names made safe by [`file_stem`].
     pub fn cache_path(robot: &Robot, scene: &Scene, cache_dir: &Path) -> PathBuf {
-        let clean = |s: &str| -> String {
-            s.chars()
-                .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
-                .collect()
-        };
-        cache_dir.join(format!("reach-{}-{}.bin", clean(&scene.name), clean(robot.name())))
+        cache_dir.join(format!("reach-{}-{}.bin", file_stem(&scene.name), file_stem(robot.name())))
+    }
+
+    /// The cache file and the stamp it must carry for these inputs.
+    fn artefact(
+        robot: &Robot,
+        scene: &Scene,
+        cfg: &ReachConfig,
+        cache_dir: &Path,
+    ) -> Artefact<CacheKey> {
+        let path = ReachMap::cache_path(robot, scene, cache_dir);
+        Artefact::new(path, SCHEMA, cache_key(robot, scene, cfg))
     }
 
     /// Writes the map (atomically: a temporary file in the same folder, renamed).
     pub fn write(&self, path: &Path) -> Result<()> {
+        pomnetf_geometry::cache::write_atomic(path, &self.encode())
+            .map_err(|source| Error::Io { path: path.to_path_buf(), source })
+    }
+
+    /// Reads a map written by [`ReachMap::write`], whatever its key.
+    pub fn read(path: &Path) -> Result<ReachMap> {
+        let bytes =
+            std::fs::read(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        let (_, map) = decode(&bytes).map_err(|reason| CacheError {
+            path: path.to_path_buf(),
+            miss: Miss::Unreadable(reason),
+        })?;
+        Ok(map)
+    }
+
+    /// The file's bytes: the line `pomnetf-reach <schema>`, the JSON header, the values.
+    fn encode(&self) -> Vec<u8> {
         let header = Header {
             key: self.key.clone(),
             min: self.min.coords.into(),
@@ -263,42 +259,11 @@ impl ReachMap {
             build_seconds: self.build_seconds,
         };
         let mut bytes = Vec::with_capacity(self.values.len() + 512);
-        writeln!(bytes, "{MAGIC}").expect("writing to memory");
+        writeln!(bytes, "{MAGIC} {SCHEMA}").expect("writing to memory");
         serde_json::to_writer(&mut bytes, &header).expect("the header serializes");
         bytes.push(b'\n');
         bytes.extend_from_slice(&self.values);
-        pomnetf_geometry::cache::write_atomic(path, &bytes)
-            .map_err(|source| Error::Io { path: path.to_path_buf(), source })
-    }
-
-    /// Reads a map written by [`ReachMap::write`].
-    pub fn read(path: &Path) -> Result<ReachMap> {
-        let bytes =
-            std::fs::read(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
-        let bad = |reason: String| Error::Cache { path: path.to_path_buf(), reason };
-        let mut lines = bytes.splitn(3, |&b| b == b'\n');
-        if lines.next() != Some(MAGIC.as_bytes()) {
-            return Err(bad(format!("not a reachability map (expected the line `{MAGIC}`)")));
-        }
-        let header: Header = serde_json::from_slice(lines.next().unwrap_or_default())
-            .map_err(|e| bad(format!("bad header: {e}")))?;
-        let values = lines.next().unwrap_or_default().to_vec();
-        let n = header.dims.iter().product::<usize>();
-        if values.len() != n || header.dims.iter().any(|&d| d < 2) {
-            return Err(bad(format!("{} values for a {:?} grid", values.len(), header.dims)));
-        }
-        if values.iter().any(|&v| v > 1) {
-            return Err(bad("values other than 0 and 1".into()));
-        }
-        Ok(ReachMap {
-            lookup: Lookup::Trilinear,
-            min: Point3::from(header.min),
-            step: Vector3::from(header.step),
-            dims: header.dims,
-            values,
-            key: header.key,
-            build_seconds: header.build_seconds,
-        })
+        bytes
     }
 
     /// IK_r at a world position: 0 outside the grid.
@@ -385,6 +350,37 @@ impl ReachMap {
     fn index(&self, i: usize, j: usize, k: usize) -> usize {
         i + self.dims[0] * (j + self.dims[1] * k)
     }
+}
+
+/// A map file's stamp (its schema from the first line, its key from the header) and the map.
+fn decode(bytes: &[u8]) -> std::result::Result<(Stamp<CacheKey>, ReachMap), String> {
+    let mut lines = bytes.splitn(3, |&b| b == b'\n');
+    let schema = lines
+        .next()
+        .and_then(|line| std::str::from_utf8(line).ok())
+        .and_then(|line| line.strip_prefix(MAGIC)?.strip_prefix(' ')?.parse::<u32>().ok())
+        .ok_or_else(|| format!("not a reachability map (expected the line `{MAGIC} {SCHEMA}`)"))?;
+    let header: Header = serde_json::from_slice(lines.next().unwrap_or_default())
+        .map_err(|e| format!("bad header: {e}"))?;
+    let values = lines.next().unwrap_or_default().to_vec();
+    let n = header.dims.iter().product::<usize>();
+    if values.len() != n || header.dims.iter().any(|&d| d < 2) {
+        return Err(format!("{} values for a {:?} grid", values.len(), header.dims));
+    }
+    if values.iter().any(|&v| v > 1) {
+        return Err("values other than 0 and 1".into());
+    }
+    let stamp = Stamp { schema, key: header.key.clone() };
+    let map = ReachMap {
+        lookup: Lookup::Trilinear,
+        min: Point3::from(header.min),
+        step: Vector3::from(header.step),
+        dims: header.dims,
+        values,
+        key: header.key,
+        build_seconds: header.build_seconds,
+    };
+    Ok((stamp, map))
 }
 
 impl Reachability for ReachMap {
@@ -623,23 +619,6 @@ fn cache_key(robot: &Robot, scene: &Scene, cfg: &ReachConfig) -> CacheKey {
         resolution: cfg.resolution,
         config_digest: digest_hex(settings.as_bytes()),
     }
-}
-
-fn stale_reason(found: &CacheKey, wanted: &CacheKey) -> String {
-    let mut changed = Vec::new();
-    if found.robot != wanted.robot || found.robot_digest != wanted.robot_digest {
-        changed.push("robot");
-    }
-    if found.scene != wanted.scene || found.scene_digest != wanted.scene_digest {
-        changed.push("scene");
-    }
-    if found.resolution != wanted.resolution {
-        changed.push("resolution");
-    }
-    if found.config_digest != wanted.config_digest {
-        changed.push("settings");
-    }
-    format!("{} changed", changed.join(", "))
 }
 
 #[cfg(test)]

@@ -74,7 +74,14 @@ pub(crate) fn run_train(args: &TrainArgs<'_>) -> anyhow::Result<Value> {
         &data_path,
         true,
     )?;
-    let report = train(args.scene, &data, &cfg, args.out, args.resume, true)?;
+    let report = train(
+        args.scene,
+        &data,
+        &cfg,
+        args.out,
+        args.resume,
+        &pomnetf_bench::progress::Bars::new(),
+    )?;
     let curve = args.out.join("loss.png");
     let title = format!("{} on {}: {:?}", args.scene.name, data.header.objects.len(), cfg.variant);
     crate::plots::loss_curve(&report.log, &title.replace(": ", " objects, "), &curve)?;

@@ -107,8 +107,13 @@ pub(crate) fn run_eval(args: &EvalArgs) -> anyhow::Result<Value> {
     let metric = evaluator.metric();
     let robot = Robot::panda();
     let reach = if args.arm {
-        let (map, _) =
-            ReachMap::load_or_build(&robot, &scene, &ReachConfig::default(), &args.cache, true)?;
+        let (map, _) = ReachMap::load_or_build(
+            &robot,
+            &scene,
+            &ReachConfig::default(),
+            &args.cache,
+            &pomnetf_bench::progress::Bars::new(),
+        )?;
         Some(map)
     } else {
         None

@@ -5,10 +5,11 @@ use std::path::PathBuf;
 
 use clap::Args;
 use clap::builder::RangedU64ValueParser;
+use pomnetf_geometry::cache::Status;
 use pomnetf_geometry::math::Real;
 use pomnetf_geometry::{Object, Pose};
 use pomnetf_kinematics::grasp::{
-    self, CacheStatus, Grasp, GraspConfig, Gripper, cached_grasps, sample_grasps_seeded,
+    self, Grasp, GraspConfig, Gripper, cached_grasps, sample_grasps_seeded,
 };
 use serde_json::{Value, json};
 
@@ -78,9 +79,9 @@ fn sample(input: &GraspInput) -> anyhow::Result<Sampled> {
         Some(dir) => {
             let cached = cached_grasps(dir, &object, &gripper, &cfg, input.seed)?;
             let status = match cached.status {
-                CacheStatus::Reused => "reused",
-                CacheStatus::Created => "created",
-                CacheStatus::Replaced => "replaced",
+                Status::Reused => "reused",
+                Status::Created => "created",
+                Status::Replaced(_) => "replaced",
             };
             let report = json!({ "path": cached.path.display().to_string(), "status": status });
             (cached.grasps, report)

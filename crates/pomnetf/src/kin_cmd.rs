@@ -5,10 +5,11 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 use clap::Args;
+use pomnetf_geometry::cache::Status;
 use pomnetf_geometry::math::{Isometry3, Real};
 use pomnetf_kinematics::fk::fk;
 use pomnetf_kinematics::ik::{self, IkOutcome};
-use pomnetf_kinematics::reach::{CacheStatus, ReachConfig, ReachMap};
+use pomnetf_kinematics::reach::{ReachConfig, ReachMap};
 use pomnetf_kinematics::urdf::parse_package_path;
 use pomnetf_kinematics::{IkConfig, LoadOptions, Robot, tool_pose};
 use serde_json::{Value, json};
@@ -92,7 +93,7 @@ impl DataReachArgs {
                     scene,
                     &ReachConfig::default(),
                     &self.reach_cache,
-                    true,
+                    &pomnetf_bench::progress::Bars::new(),
                 )?;
                 Box::new(map)
             }
@@ -218,16 +219,25 @@ pub(crate) fn run_reach(args: &ReachArgs) -> anyhow::Result<Value> {
     let started = Instant::now();
     let (map, cache) = match &args.cache {
         Some(dir) => {
-            let (map, status) = ReachMap::load_or_build(&robot, &scene, &cfg, dir, true)?;
+            let (map, status) = ReachMap::load_or_build(
+                &robot,
+                &scene,
+                &cfg,
+                dir,
+                &pomnetf_bench::progress::Bars::new(),
+            )?;
             let status = match status {
-                CacheStatus::Hit => "hit".to_string(),
-                CacheStatus::Built => "built".to_string(),
-                CacheStatus::Rebuilt { reason } => format!("rebuilt: {reason}"),
+                Status::Reused => "hit".to_string(),
+                Status::Created => "built".to_string(),
+                Status::Replaced(miss) => format!("rebuilt: {miss}"),
             };
             let path = ReachMap::cache_path(&robot, &scene, dir);
             (map, json!({ "path": path.display().to_string(), "status": status }))
         }
-        None => (ReachMap::build(&robot, &scene, &cfg, true)?, Value::Null),
+        None => (
+            ReachMap::build(&robot, &scene, &cfg, &pomnetf_bench::progress::Bars::new())?,
+            Value::Null,
+        ),
     };
     let seconds = started.elapsed().as_secs_f64();
     let [nx, ny, nz] = map.dims();

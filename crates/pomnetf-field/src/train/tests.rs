@@ -4,6 +4,7 @@ use crate::convert::PairBatch;
 use pomnetf_geometry::dataset::{DatasetConfig, generate};
 use pomnetf_geometry::math::{Isometry3, Point3};
 use pomnetf_geometry::parry::bounding_volume::Aabb;
+use pomnetf_geometry::progress::Silent;
 use pomnetf_geometry::sample::PairSamplerConfig;
 use pomnetf_geometry::{AlwaysReachable, Object, SpeedConstants};
 
@@ -50,7 +51,7 @@ fn empty_scene_time_is_the_distance() {
     let data = dataset(&scene, 4000);
     let dir = tempfile::tempdir().unwrap();
     let cfg = small_train(600);
-    let report = train(&scene, &data, &cfg, dir.path(), false, false).unwrap();
+    let report = train(&scene, &data, &cfg, dir.path(), false, &Silent).unwrap();
     eprintln!(
         "empty scene: {} steps in {:.1} s, validation {:?}",
         report.steps, report.seconds, report.validation
@@ -189,7 +190,7 @@ fn sphere_around_a_box_matches_a_grid_solution() {
     let data = generate(&scene, std::slice::from_ref(&sphere), &AlwaysReachable, &cfg, false);
     let dir = tempfile::tempdir().unwrap();
     let train_cfg = TrainConfig { batch_size: 500, ..small_train(2000) };
-    let report = train(&scene, &data, &train_cfg, dir.path(), false, false).unwrap();
+    let report = train(&scene, &data, &train_cfg, dir.path(), false, &Silent).unwrap();
     eprintln!(
         "wall: {} steps in {:.1} s, validation {:?}",
         report.steps, report.seconds, report.validation
@@ -284,32 +285,32 @@ fn bad_inputs_are_clear_errors() {
     empty.goals.clear();
     empty.at_start.clear();
     empty.at_goal.clear();
-    let err = train(&scene, &empty, &cfg, dir.path(), false, false).unwrap_err().to_string();
+    let err = train(&scene, &empty, &cfg, dir.path(), false, &Silent).unwrap_err().to_string();
     assert!(err.contains("empty"), "{err}");
 
     // A dataset of another scene.
     let other = Scene::builtin("tabletop").unwrap();
-    let err = train(&other, &data, &cfg, dir.path(), false, false).unwrap_err().to_string();
+    let err = train(&other, &data, &cfg, dir.path(), false, &Silent).unwrap_err().to_string();
     assert!(err.contains("generated for scene `empty`") && err.contains("tabletop"), "{err}");
 
     // NaN in the data: skipped and counted.
     data.starts[3].roll = f64::NAN;
     data.at_goal[5].speed = f64::NAN;
-    let report = train(&scene, &data, &cfg, dir.path(), false, false).unwrap();
+    let report = train(&scene, &data, &cfg, dir.path(), false, &Silent).unwrap();
     assert_eq!(report.skipped_tuples, 2);
     assert_eq!(report.steps, 20);
 
     // Resume continues the step count; another architecture is refused.
     let more = TrainConfig { steps: 30, ..cfg.clone() };
-    assert_eq!(train(&scene, &data, &more, dir.path(), true, false).unwrap().steps, 30);
+    assert_eq!(train(&scene, &data, &more, dir.path(), true, &Silent).unwrap().steps, 30);
     let wider = TrainConfig {
         model: ModelConfig { generator_width: 48, ..cfg.model.clone() },
         ..more.clone()
     };
-    let err = train(&scene, &data, &wider, dir.path(), true, false).unwrap_err().to_string();
+    let err = train(&scene, &data, &wider, dir.path(), true, &Silent).unwrap_err().to_string();
     assert!(err.contains("field.toml") && err.contains("same variant and architecture"), "{err}");
     let viscous = TrainConfig { variant: Variant::PNtfields, ..more.clone() };
-    let err = train(&scene, &data, &viscous, dir.path(), true, false).unwrap_err().to_string();
+    let err = train(&scene, &data, &viscous, dir.path(), true, &Silent).unwrap_err().to_string();
     assert!(err.contains("PNtfields") && err.contains("same variant"), "{err}");
 
     // A checkpoint of another architecture, loaded directly.
@@ -359,7 +360,7 @@ fn a_step_budget_gives_the_same_weights_twice() {
     let data = dataset(&scene, 600);
     let cfg = TrainConfig { max_seconds: f64::INFINITY, checkpoint_every: 20, ..small_train(40) };
     let weights = |dir: &std::path::Path| {
-        let report = train(&scene, &data, &cfg, dir, false, false).unwrap();
+        let report = train(&scene, &data, &cfg, dir, false, &Silent).unwrap();
         assert_eq!(report.steps, 40);
         std::fs::read(dir.join(checkpoint::WEIGHTS_FILE)).unwrap()
     };
@@ -396,7 +397,7 @@ fn the_default_model_trains_to_the_same_weights_every_time() {
     };
     let weights = || {
         let dir = tempfile::tempdir().unwrap();
-        train(&scene, &data, &cfg, dir.path(), false, false).unwrap();
+        train(&scene, &data, &cfg, dir.path(), false, &Silent).unwrap();
         std::fs::read(dir.path().join(checkpoint::WEIGHTS_FILE)).unwrap()
     };
     let first = weights();

@@ -1,10 +1,12 @@
 //! The grasp cache: one JSON file per object, keyed by the object's geometry, the gripper, the
-//! sampler config and the seed (format in `docs/formats.md`).
+//! sampler config and the seed (format in `docs/formats.md`), through the workspace's one cache
+//! rule ([`pomnetf_geometry::cache`]).
 
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Quaternion, Vector3};
 use pomnetf_geometry::Object;
+use pomnetf_geometry::cache::{Artefact, Stamp, Status, file_stem};
 use pomnetf_geometry::math::{Isometry3, Point3, Real, Translation3, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 
@@ -24,20 +26,8 @@ pub struct CachedGrasps {
     pub grasps: Vec<Grasp>,
     /// The cache file.
     pub path: PathBuf,
-    /// Whether the file was reused, created or replaced.
-    pub status: CacheStatus,
-}
-
-/// What [`cached_grasps`](super::cached_grasps) did with the cache file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CacheStatus {
-    /// The file's key matched: its grasps were returned, nothing was sampled.
-    Reused,
-    /// There was no file: the grasps were sampled and written.
-    Created,
-    /// The file was for another key (the object, gripper, config or seed changed) or was not
-    /// readable: the grasps were sampled and the file overwritten.
-    Replaced,
+    /// Whether the file was reused, created or replaced (and why: what changed).
+    pub status: Status,
 }
 
 /// The key of a cache file: the object's `digest()` and a digest of the gripper, the config,
@@ -50,15 +40,22 @@ pub fn cache_key(object: &Object, gripper: &Gripper, cfg: &GraspConfig, seed: u6
 /// The cache file of `object` in `cache_dir`: `<name>.grasps.json`, with the characters of the
 /// object's name other than ASCII letters, digits, `-`, `_` and `.` replaced by `_`.
 pub fn cache_path(cache_dir: &Path, object: &Object) -> PathBuf {
-    let name: String = object
-        .name
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '_' })
-        .collect();
-    cache_dir.join(format!("{name}.grasps.json"))
+    cache_dir.join(format!("{}.grasps.json", file_stem(&object.name)))
 }
 
-/// The cache file.
+/// What a cache file was sampled from, as the file states it: its `key` ([`cache_key`],
+/// which decides) and the inputs the key digests, so that a stale file says which changed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct GraspKey {
+    key: String,
+    object_digest: String,
+    seed: u64,
+    gripper: GripperRecord,
+    config: GraspConfig,
+}
+
+/// The cache file (`key`, `object_digest`, `seed`, `gripper` and `config` make the
+/// [`GraspKey`]).
 #[derive(Debug, Serialize, Deserialize)]
 struct CacheFile {
     schema: u32,
@@ -72,7 +69,7 @@ struct CacheFile {
 }
 
 /// The gripper's numbers, for the reader of a cache file (the key holds their digest).
-#[derive(Debug, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct GripperRecord {
     max_opening: Real,
     palm_half_extents: [Real; 3],
@@ -94,6 +91,53 @@ struct GraspRecord {
     com_distance: Real,
 }
 
+/// The cache file of `object` and the stamp it must carry for these inputs.
+fn artefact(
+    cache_dir: &Path,
+    object: &Object,
+    gripper: &Gripper,
+    cfg: &GraspConfig,
+    seed: u64,
+) -> Artefact<GraspKey> {
+    let key = GraspKey {
+        key: cache_key(object, gripper, cfg, seed),
+        object_digest: object.digest(),
+        seed,
+        gripper: GripperRecord::of(gripper),
+        config: cfg.clone(),
+    };
+    Artefact::new(cache_path(cache_dir, object), SCHEMA, key)
+}
+
+fn decode(bytes: &[u8]) -> std::result::Result<(Stamp<GraspKey>, Vec<Grasp>), String> {
+    let file: CacheFile =
+        serde_json::from_slice(bytes).map_err(|e| format!("not a grasp cache: {e}"))?;
+    let grasps = file.grasps.iter().map(GraspRecord::to_grasp).collect();
+    let key = GraspKey {
+        key: file.key,
+        object_digest: file.object_digest,
+        seed: file.seed,
+        gripper: file.gripper,
+        config: file.config,
+    };
+    Ok((Stamp { schema: file.schema, key }, grasps))
+}
+
+fn encode(object: &Object, stamp: &Stamp<GraspKey>, grasps: &[Grasp]) -> Vec<u8> {
+    let key = &stamp.key;
+    let file = CacheFile {
+        schema: stamp.schema,
+        key: key.key.clone(),
+        object: object.name.clone(),
+        object_digest: key.object_digest.clone(),
+        seed: key.seed,
+        gripper: key.gripper.clone(),
+        config: key.config.clone(),
+        grasps: grasps.iter().map(GraspRecord::of).collect(),
+    };
+    serde_json::to_vec(&file).expect("finite numbers serialize")
+}
+
 pub(super) fn load_or_sample(
     cache_dir: &Path,
     object: &Object,
@@ -101,34 +145,13 @@ pub(super) fn load_or_sample(
     cfg: &GraspConfig,
     seed: u64,
 ) -> Result<CachedGrasps> {
-    let path = cache_path(cache_dir, object);
-    let key = cache_key(object, gripper, cfg, seed);
-    let status = match std::fs::read(&path) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => CacheStatus::Created,
-        Err(_) => CacheStatus::Replaced,
-        Ok(bytes) => match serde_json::from_slice::<CacheFile>(&bytes) {
-            Ok(file) if file.schema == SCHEMA && file.key == key => {
-                let grasps = file.grasps.iter().map(GraspRecord::to_grasp).collect();
-                return Ok(CachedGrasps { grasps, path, status: CacheStatus::Reused });
-            }
-            _ => CacheStatus::Replaced,
-        },
-    };
-    let grasps = sample_grasps_seeded(object, gripper, cfg, seed);
-    let file = CacheFile {
-        schema: SCHEMA,
-        key,
-        object: object.name.clone(),
-        object_digest: object.digest(),
-        seed,
-        gripper: GripperRecord::of(gripper),
-        config: cfg.clone(),
-        grasps: grasps.iter().map(GraspRecord::of).collect(),
-    };
-    let bytes = serde_json::to_vec(&file).expect("finite numbers serialize");
-    pomnetf_geometry::cache::write_atomic(&path, &bytes)
-        .map_err(|source| Error::Io { path: path.clone(), source })?;
-    Ok(CachedGrasps { grasps, path, status })
+    let artefact = artefact(cache_dir, object, gripper, cfg, seed);
+    let (grasps, status) = artefact.get_or_make::<_, Error>(
+        decode,
+        || Ok(sample_grasps_seeded(object, gripper, cfg, seed)),
+        |stamp, grasps| encode(object, stamp, grasps),
+    )?;
+    Ok(CachedGrasps { grasps, path: artefact.path, status })
 }
 
 pub(super) fn load(
@@ -138,23 +161,9 @@ pub(super) fn load(
     cfg: &GraspConfig,
     seed: u64,
 ) -> Result<CachedGrasps> {
-    let path = cache_path(cache_dir, object);
-    let bytes = std::fs::read(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
-    let bad = |reason: String| Error::Cache { path: path.clone(), reason };
-    let file: CacheFile =
-        serde_json::from_slice(&bytes).map_err(|e| bad(format!("not a grasp cache: {e}")))?;
-    if file.schema != SCHEMA {
-        return Err(bad(format!("schema {}, this build reads {SCHEMA}", file.schema)));
-    }
-    let key = cache_key(object, gripper, cfg, seed);
-    if file.key != key {
-        return Err(bad(format!(
-            "stale: key {} for `{}`, these inputs (object, gripper, sampler, seed {seed}) have {key}",
-            file.key, file.object
-        )));
-    }
-    let grasps = file.grasps.iter().map(GraspRecord::to_grasp).collect();
-    Ok(CachedGrasps { grasps, path, status: CacheStatus::Reused })
+    let artefact = artefact(cache_dir, object, gripper, cfg, seed);
+    let grasps = artefact.load(decode)?;
+    Ok(CachedGrasps { grasps, path: artefact.path, status: Status::Reused })
 }
 
 impl GripperRecord {

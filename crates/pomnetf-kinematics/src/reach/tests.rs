@@ -98,7 +98,13 @@ fn slow_builtin_scenes_are_mostly_reachable() {
     .unwrap();
     for name in pomnetf_geometry::scene::BUILTIN_SCENES {
         let scene = Scene::builtin(name).unwrap();
-        let map = ReachMap::build(&robot, &scene, &ReachConfig::default(), false).unwrap();
+        let map = ReachMap::build(
+            &robot,
+            &scene,
+            &ReachConfig::default(),
+            &pomnetf_geometry::progress::Silent,
+        )
+        .unwrap();
         let [nx, ny, nz] = map.dims();
         let (mut clear, mut clear_reachable) = (0, 0);
         for k in 0..nz {

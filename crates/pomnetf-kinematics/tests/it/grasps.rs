@@ -6,10 +6,11 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 use parry3d_f64::shape::{Cuboid, SharedShape};
+use pomnetf_geometry::cache::{Miss, Status};
 use pomnetf_geometry::math::{Isometry3, Point3, Real};
 use pomnetf_geometry::{CollisionModel, Object};
 use pomnetf_kinematics::grasp::{
-    self, CacheStatus, Grasp, GraspConfig, Gripper, cached_grasps, sample_grasps_seeded,
+    self, Grasp, GraspConfig, Gripper, cached_grasps, sample_grasps_seeded,
 };
 use rayon::prelude::*;
 
@@ -329,19 +330,24 @@ fn same_seed_same_grasps_whatever_the_thread_count() {
     assert_ne!(one, on(1, 8), "another seed, other grasps");
 }
 
+/// The status of a cache file replaced because the key's fields `changed` differ.
+fn stale(changed: &[&str]) -> Status {
+    Status::Replaced(Miss::Stale { changed: changed.iter().map(|s| s.to_string()).collect() })
+}
+
 #[test]
 fn the_cache_is_reused_until_its_key_changes() {
     let dir = tempfile::tempdir().unwrap();
     let (gripper, cfg) = (Gripper::panda(), GraspConfig { n_points: 64, ..Default::default() });
     let object = box_object("block", [0.04, 0.06, 0.1]);
     let first = cached_grasps(dir.path(), &object, &gripper, &cfg, 0).unwrap();
-    assert_eq!(first.status, CacheStatus::Created);
+    assert_eq!(first.status, Status::Created);
     assert_eq!(first.path, grasp::cache_path(dir.path(), &object));
     assert!(first.path.ends_with("block.grasps.json"));
     assert_eq!(first.grasps, sample_grasps_seeded(&object, &gripper, &cfg, 0));
 
     let again = cached_grasps(dir.path(), &object, &gripper, &cfg, 0).unwrap();
-    assert_eq!(again.status, CacheStatus::Reused);
+    assert_eq!(again.status, Status::Reused);
     assert_eq!(again.grasps.len(), first.grasps.len());
     for (a, b) in again.grasps.iter().zip(&first.grasps) {
         // JSON keeps every digit, but serde_json's parser may round the last bit.
@@ -356,38 +362,38 @@ fn the_cache_is_reused_until_its_key_changes() {
     // The same name with other geometry, another config, another seed, a broken file.
     let bigger = box_object("block", [0.05, 0.06, 0.1]);
     let changed = cached_grasps(dir.path(), &bigger, &gripper, &cfg, 0).unwrap();
-    assert_eq!(changed.status, CacheStatus::Replaced);
+    assert_eq!(changed.status, stale(&["key", "object_digest"]));
     assert!(changed.grasps.iter().any(|g| (g.width - 0.05).abs() < 1e-9));
     assert_eq!(
         cached_grasps(dir.path(), &bigger, &gripper, &cfg, 0).unwrap().status,
-        CacheStatus::Reused
+        Status::Reused
     );
     let other_cfg = GraspConfig { friction: 0.3, ..cfg.clone() };
     assert_eq!(
         cached_grasps(dir.path(), &bigger, &gripper, &other_cfg, 0).unwrap().status,
-        CacheStatus::Replaced
+        stale(&["config", "key"])
     );
     assert_eq!(
         cached_grasps(dir.path(), &bigger, &gripper, &other_cfg, 1).unwrap().status,
-        CacheStatus::Replaced
+        stale(&["key", "seed"])
     );
     // The read-only load: the file's grasps for its key, else an error naming the file.
     let stored = grasp::stored_grasps(dir.path(), &bigger, &gripper, &other_cfg, 1).unwrap();
-    assert_eq!(stored.status, CacheStatus::Reused);
+    assert_eq!(stored.status, Status::Reused);
     assert_eq!(
         stored.grasps,
         cached_grasps(dir.path(), &bigger, &gripper, &other_cfg, 1).unwrap().grasps
     );
     let err = grasp::stored_grasps(dir.path(), &bigger, &gripper, &other_cfg, 2).unwrap_err();
     let err = err.to_string();
-    assert!(err.contains("block.grasps.json") && err.contains("stale"), "{err}");
+    assert!(err.contains("block.grasps.json") && err.contains("stale: key, seed changed"), "{err}");
     let err = grasp::stored_grasps(dir.path(), &box_object("other", [0.04; 3]), &gripper, &cfg, 0)
         .unwrap_err()
         .to_string();
     assert!(err.contains("other.grasps.json"), "{err}");
     std::fs::write(&changed.path, "{ not json").unwrap();
     let repaired = cached_grasps(dir.path(), &bigger, &gripper, &other_cfg, 1).unwrap();
-    assert_eq!(repaired.status, CacheStatus::Replaced);
+    assert!(matches!(repaired.status, Status::Replaced(Miss::Unreadable(_))), "{repaired:?}");
     assert!(!repaired.grasps.is_empty());
     assert_ne!(
         grasp::cache_key(&object, &gripper, &cfg, 0),

@@ -3,10 +3,12 @@
 
 use std::path::Path;
 
+use pomnetf_geometry::cache::{Miss, Status};
 use pomnetf_geometry::math::Point3;
+use pomnetf_geometry::progress::Silent;
 use pomnetf_geometry::{Pose, Reachability, Scene};
 use pomnetf_kinematics::Robot;
-use pomnetf_kinematics::reach::{CacheStatus, Lookup, ReachConfig, ReachMap};
+use pomnetf_kinematics::reach::{Lookup, ReachConfig, ReachMap};
 
 fn scene(block_x: f64) -> Scene {
     let text = format!(
@@ -40,7 +42,7 @@ fn coarse() -> ReachConfig {
 fn map_marks_reachable_nodes_and_is_zero_outside() {
     let robot = Robot::panda();
     let scene = scene(0.55);
-    let map = ReachMap::build(&robot, &scene, &coarse(), false).unwrap();
+    let map = ReachMap::build(&robot, &scene, &coarse(), &Silent).unwrap();
     assert_eq!(map.dims(), [3, 3, 3]);
     // The node inside the block is unreachable (the hand would be in it); most others are.
     assert_eq!(map.node(2, 2, 0), 0, "inside the block");
@@ -72,7 +74,7 @@ fn map_is_the_same_whatever_the_thread_count() {
     let scene = scene(0.55);
     let build = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| ReachMap::build(&robot, &scene, &coarse(), false).unwrap())
+        pool.install(|| ReachMap::build(&robot, &scene, &coarse(), &Silent).unwrap())
     };
     let (one, two) = (build(1), build(2));
     let nodes = |m: &ReachMap| {
@@ -88,64 +90,64 @@ fn cache_is_reused_and_rebuilt_when_robot_scene_or_resolution_change() {
     let robot = Robot::panda();
     let cfg = coarse();
     let (first, status) =
-        ReachMap::load_or_build(&robot, &scene(0.55), &cfg, dir.path(), false).unwrap();
-    assert_eq!(status, CacheStatus::Built);
+        ReachMap::load_or_build(&robot, &scene(0.55), &cfg, dir.path(), &Silent).unwrap();
+    assert_eq!(status, Status::Created);
     let path = ReachMap::cache_path(&robot, &scene(0.55), dir.path());
     assert!(path.exists());
 
     let (again, status) =
-        ReachMap::load_or_build(&robot, &scene(0.55), &cfg, dir.path(), false).unwrap();
-    assert_eq!(status, CacheStatus::Hit);
+        ReachMap::load_or_build(&robot, &scene(0.55), &cfg, dir.path(), &Silent).unwrap();
+    assert_eq!(status, Status::Reused);
     assert_eq!(again.key(), first.key());
     assert_eq!(again.reachable_share(), first.reachable_share());
 
     let finer = ReachConfig { resolution: 0.07, ..cfg.clone() };
     let (_, status) =
-        ReachMap::load_or_build(&robot, &scene(0.55), &finer, dir.path(), false).unwrap();
+        ReachMap::load_or_build(&robot, &scene(0.55), &finer, dir.path(), &Silent).unwrap();
     assert!(
-        matches!(&status, CacheStatus::Rebuilt { reason } if reason == "resolution changed"),
+        matches!(&status, Status::Replaced(Miss::Stale { changed }) if changed == &["resolution"]),
         "{status:?}"
     );
 
     let (_, status) =
-        ReachMap::load_or_build(&robot, &scene(0.45), &finer, dir.path(), false).unwrap();
+        ReachMap::load_or_build(&robot, &scene(0.45), &finer, dir.path(), &Silent).unwrap();
     assert!(
-        matches!(&status, CacheStatus::Rebuilt { reason } if reason == "scene changed"),
+        matches!(&status, Status::Replaced(Miss::Stale { changed }) if changed == &["scene_digest"]),
         "{status:?}"
     );
 
     let open = Robot::panda().with_held_joint("panda_finger_joint1", 0.04).unwrap();
     let (_, status) =
-        ReachMap::load_or_build(&open, &scene(0.45), &finer, dir.path(), false).unwrap();
+        ReachMap::load_or_build(&open, &scene(0.45), &finer, dir.path(), &Silent).unwrap();
     assert!(
-        matches!(&status, CacheStatus::Rebuilt { reason } if reason == "robot changed"),
+        matches!(&status, Status::Replaced(Miss::Stale { changed }) if changed == &["robot_digest"]),
         "{status:?}"
     );
 
     let (_, status) =
-        ReachMap::load_or_build(&open, &scene(0.45), &finer, dir.path(), false).unwrap();
-    assert_eq!(status, CacheStatus::Hit);
+        ReachMap::load_or_build(&open, &scene(0.45), &finer, dir.path(), &Silent).unwrap();
+    assert_eq!(status, Status::Reused);
 
     std::fs::write(&path, b"garbage").unwrap();
     let (_, status) =
-        ReachMap::load_or_build(&open, &scene(0.45), &finer, dir.path(), false).unwrap();
-    assert!(
-        matches!(&status, CacheStatus::Rebuilt { reason } if reason.starts_with("unreadable")),
-        "{status:?}"
-    );
+        ReachMap::load_or_build(&open, &scene(0.45), &finer, dir.path(), &Silent).unwrap();
+    assert!(matches!(&status, Status::Replaced(Miss::Unreadable(_))), "{status:?}");
     let err = ReachMap::read(&dir.path().join("nothing.bin")).unwrap_err().to_string();
     assert!(err.contains("nothing.bin"), "{err}");
 
     // The read-only load: the cached map, or an error naming the file; it never builds.
     let (built, _) =
-        ReachMap::load_or_build(&open, &scene(0.45), &finer, dir.path(), false).unwrap();
+        ReachMap::load_or_build(&open, &scene(0.45), &finer, dir.path(), &Silent).unwrap();
     let cached = ReachMap::load_cached(&open, &scene(0.45), &finer, dir.path()).unwrap();
     assert_eq!(cached.key(), built.key());
     assert_eq!(cached.reachable_share(), built.reachable_share());
     let written = std::fs::metadata(&path).unwrap().modified().unwrap();
     let err = ReachMap::load_cached(&robot, &scene(0.45), &finer, dir.path()).unwrap_err();
     let err = err.to_string();
-    assert!(err.contains("reach-small-panda.bin") && err.contains("stale: robot changed"), "{err}");
+    assert!(
+        err.contains("reach-small-panda.bin") && err.contains("stale: robot_digest changed"),
+        "{err}"
+    );
     assert_eq!(std::fs::metadata(&path).unwrap().modified().unwrap(), written, "not rebuilt");
     let empty = tempfile::tempdir().unwrap();
     let err = ReachMap::load_cached(&open, &scene(0.45), &finer, empty.path()).unwrap_err();
@@ -156,13 +158,17 @@ fn cache_is_reused_and_rebuilt_when_robot_scene_or_resolution_change() {
 #[test]
 fn bad_reach_settings_are_errors() {
     let robot = Robot::panda();
-    let err =
-        ReachMap::build(&robot, &scene(0.55), &ReachConfig { resolution: 0.0, ..coarse() }, false)
-            .unwrap_err()
-            .to_string();
+    let err = ReachMap::build(
+        &robot,
+        &scene(0.55),
+        &ReachConfig { resolution: 0.0, ..coarse() },
+        &Silent,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(err.contains("reach.resolution"), "{err}");
     let err =
-        ReachMap::build(&robot, &scene(0.55), &ReachConfig { directions: 7, ..coarse() }, false)
+        ReachMap::build(&robot, &scene(0.55), &ReachConfig { directions: 7, ..coarse() }, &Silent)
             .unwrap_err()
             .to_string();
     assert!(err.contains("reach.directions"), "{err}");
