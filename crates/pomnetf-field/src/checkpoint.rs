@@ -12,7 +12,7 @@ use safetensors::{Dtype, SafeTensors, tensor::TensorView};
 use serde::{Deserialize, Serialize};
 
 use crate::config::{ModelConfig, TrainConfig, Variant};
-use crate::error::{Error, Result};
+use crate::error::{CheckpointErrorKind, Error, Result};
 use crate::model::{PoseNormalization, TimeFieldNet};
 
 /// Weights file name inside a checkpoint folder.
@@ -83,12 +83,17 @@ pub fn save(dir: &Path, varmap: &VarMap, meta: &CheckpointMeta) -> Result<()> {
         .iter()
         .map(|(name, shape, bytes)| {
             TensorView::new(Dtype::F32, shape.clone(), bytes).map(|v| (name.as_str(), v)).map_err(
-                |e| Error::Checkpoint { path: weights_path.clone(), reason: e.to_string() },
+                |e| Error::Checkpoint {
+                    path: weights_path.clone(),
+                    kind: CheckpointErrorKind::Safetensors(e.to_string()),
+                },
             )
         })
         .collect::<Result<Vec<_>>>()?;
-    let bytes = safetensors::serialize(views, None)
-        .map_err(|e| Error::Checkpoint { path: weights_path.clone(), reason: e.to_string() })?;
+    let bytes = safetensors::serialize(views, None).map_err(|e| Error::Checkpoint {
+        path: weights_path.clone(),
+        kind: CheckpointErrorKind::Safetensors(e.to_string()),
+    })?;
     pomnetf_geometry::cache::write_atomic(&weights_path, &bytes).map_err(io(&weights_path))?;
     let meta_path = dir.join(META_FILE);
     let text = toml::to_string(meta).expect("checkpoint metadata serializes");
@@ -103,13 +108,11 @@ pub fn read_meta(dir: &Path) -> Result<CheckpointMeta> {
         .map_err(|source| Error::Io { path: path.clone(), source })?;
     let meta: CheckpointMeta = toml::from_str(&text).map_err(|e| Error::Checkpoint {
         path: path.clone(),
-        reason: e.to_string().trim_end().to_string(),
+        kind: CheckpointErrorKind::Metadata(e.to_string().trim_end().to_string()),
     })?;
     if meta.schema != 1 {
-        return Err(Error::Checkpoint {
-            path,
-            reason: format!("schema {} (this build reads 1)", meta.schema),
-        });
+        let kind = CheckpointErrorKind::Schema { found: meta.schema, expected: 1 };
+        return Err(Error::Checkpoint { path, kind });
     }
     Ok(meta)
 }
@@ -144,23 +147,23 @@ pub fn load(dir: &Path, dtype: DType, device: &Device) -> Result<Loaded> {
 
 /// Sets every variable of `varmap` from a weights file, which must hold each one with its shape.
 pub fn load_weights_into(path: &Path, varmap: &VarMap) -> Result<()> {
-    let bad = |reason: String| Error::Checkpoint { path: PathBuf::from(path), reason };
+    let bad = |kind: CheckpointErrorKind| Error::Checkpoint { path: PathBuf::from(path), kind };
     let bytes =
         std::fs::read(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
     let tensors = SafeTensors::deserialize(&bytes)
-        .map_err(|e| bad(format!("not a safetensors file: {e}")))?;
+        .map_err(|e| bad(CheckpointErrorKind::NotSafetensors(e.to_string())))?;
     let vars = varmap.data().lock().expect("the var map's lock is not poisoned");
     for (name, var) in vars.iter() {
-        let view = tensors.tensor(name).map_err(|_| {
-            bad(format!("no tensor `{name}`: a checkpoint of another architecture"))
-        })?;
+        let view = tensors
+            .tensor(name)
+            .map_err(|_| bad(CheckpointErrorKind::MissingTensor { name: name.clone() }))?;
         if view.shape() != var.dims() || view.dtype() != Dtype::F32 {
-            return Err(bad(format!(
-                "tensor `{name}` is {:?} {:?} where this architecture needs F32 {:?}: a checkpoint of another architecture",
-                view.dtype(),
-                view.shape(),
-                var.dims()
-            )));
+            return Err(bad(CheckpointErrorKind::TensorShape {
+                name: name.clone(),
+                found_dtype: format!("{:?}", view.dtype()),
+                found_shape: view.shape().to_vec(),
+                expected_shape: var.dims().to_vec(),
+            }));
         }
         let values: Vec<f32> = view
             .data()
@@ -168,17 +171,14 @@ pub fn load_weights_into(path: &Path, varmap: &VarMap) -> Result<()> {
             .map(|c| f32::from_le_bytes(c.try_into().expect("4 bytes")))
             .collect();
         if values.iter().any(|v| !v.is_finite()) {
-            return Err(bad(format!("tensor `{name}` holds non-finite values")));
+            return Err(bad(CheckpointErrorKind::NonFinite { name: name.clone() }));
         }
         let t = Tensor::from_vec(values, var.dims(), var.device())?.to_dtype(var.dtype())?;
         var.set(&t)?;
     }
     let expected = vars.len();
     if tensors.len() != expected {
-        return Err(bad(format!(
-            "{} tensors where this architecture has {expected}: a checkpoint of another architecture",
-            tensors.len()
-        )));
+        return Err(bad(CheckpointErrorKind::TensorCount { found: tensors.len(), expected }));
     }
     Ok(())
 }

@@ -2,6 +2,7 @@
 //! `[model]` table of a training config) and the training settings ([`TrainConfig`], `[train]`,
 //! with the loss [`Variant`]). Both are re-exported where they are used ([`crate::train`]).
 
+use pomnetf_geometry::check::{self, Rule, SettingError};
 use serde::{Deserialize, Serialize};
 
 /// Architecture of the time field (Eq. 10). Every field has a default chosen for 2 CPU cores
@@ -32,6 +33,22 @@ pub struct ModelConfig {
     pub angle_feature_scale: f64,
     /// Seed of B and of the initial weights. Default: 0.
     pub seed: u64,
+}
+
+impl ModelConfig {
+    /// Refuses an architecture that cannot be built or trained: every size at least 1, the
+    /// Softplus sharpness, the metric's meters per radian and the angle features' scale
+    /// positive, the Fourier scale at least 0.
+    pub fn check(&self) -> Result<(), SettingError> {
+        check::at_least("fourier_rows", self.fourier_rows, 1)?;
+        check::non_negative("fourier_scale", self.fourier_scale)?;
+        check::at_least("encoder_width", self.encoder_width, 1)?;
+        check::at_least("generator_width", self.generator_width, 1)?;
+        check::at_least("shape_dim", self.shape_dim, 1)?;
+        check::positive("softplus_beta", self.softplus_beta)?;
+        check::positive("rot_weight", self.rot_weight)?;
+        check::positive("angle_feature_scale", self.angle_feature_scale)
+    }
 }
 
 impl Default for ModelConfig {
@@ -119,6 +136,23 @@ pub struct TrainConfig {
     pub guard_window: usize,
     /// Seed of batching and validation split. Default: 0.
     pub seed: u64,
+}
+
+impl TrainConfig {
+    /// Refuses settings a run cannot use: the architecture's own ([`ModelConfig::check`]), no
+    /// pairs per step, a learning rate that is not positive, a validation share outside
+    /// [0, 1), no steps between checkpoints or per rollback window.
+    pub fn check(&self) -> Result<(), SettingError> {
+        self.model.check().map_err(|e| e.within("model"))?;
+        check::at_least("batch_size", self.batch_size, 1)?;
+        check::positive("lr", self.lr)?;
+        if !(0.0..1.0).contains(&self.validation_fraction) {
+            let rule = Rule::Other("must lie in [0, 1)");
+            return Err(SettingError::new("validation_fraction", self.validation_fraction, rule));
+        }
+        check::at_least("checkpoint_every", self.checkpoint_every, 1)?;
+        check::at_least("guard_window", self.guard_window, 1)
+    }
 }
 
 impl Default for TrainConfig {

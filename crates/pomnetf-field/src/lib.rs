@@ -19,7 +19,8 @@
 //!
 //! The files build on each other bottom-up; a file uses only the ones above it:
 //!
-//! 1. [`error`]; [`config`]: the architecture and training settings (plain serde structs).
+//! 1. [`config`]: the architecture and training settings (serde structs with their checks);
+//!    [`error`].
 //! 2. `fused` (private): the hand-written elementwise kernels; [`mlp`]: the MLPs and their
 //!    reverse passes; [`pointnet`]: the shape encoder; [`convert`]: geometry into tensors.
 //! 3. [`model`]: the network T(p_s, p_g); [`loss`]: the losses on its output.

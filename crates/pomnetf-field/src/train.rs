@@ -17,7 +17,7 @@ use serde::Serialize;
 use crate::checkpoint::{self, CheckpointMeta};
 pub use crate::config::{TrainConfig, Variant};
 use crate::convert::{PairBatch, SpeedTargets};
-use crate::error::{Error, Result};
+use crate::error::{CheckpointErrorKind, Error, Result, TrainingErrorKind};
 use crate::loss;
 use crate::model::{FOURIER_B, PoseNormalization, TimeFieldNet};
 use crate::pointnet::ShapeInput;
@@ -104,20 +104,17 @@ pub fn train(
     resume: bool,
     progress: &dyn Progress,
 ) -> Result<TrainReport> {
-    check_config(cfg)?;
+    cfg.check().map_err(|e| e.within("train"))?;
     if data.is_empty() {
-        return Err(Error::Training { reason: "the dataset is empty".into() });
+        return Err(Error::Training(TrainingErrorKind::EmptyDataset));
     }
     if data.header.scene_digest != scene.digest() {
-        return Err(Error::Training {
-            reason: format!(
-                "the dataset was generated for scene `{}` ({}), not for `{}` as given ({})",
-                data.header.scene,
-                data.header.scene_digest,
-                scene.name,
-                scene.digest()
-            ),
-        });
+        return Err(Error::Training(TrainingErrorKind::OtherScene {
+            data_scene: data.header.scene.clone(),
+            data_digest: data.header.scene_digest.clone(),
+            scene: scene.name.clone(),
+            digest: scene.digest(),
+        }));
     }
     let device = Device::Cpu;
     let dtype = DType::F32;
@@ -128,9 +125,7 @@ pub fn train(
     let usable: Vec<usize> = (0..data.len()).filter(|&i| finite_tuple(data, i)).collect();
     let skipped = data.len() - usable.len();
     if usable.len() < 2 {
-        return Err(Error::Training {
-            reason: format!("no usable tuples ({skipped} skipped as non-finite)"),
-        });
+        return Err(Error::Training(TrainingErrorKind::NoUsableTuples { skipped }));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
     let mut shuffled = usable;
@@ -139,33 +134,37 @@ pub fn train(
         .clamp(1, shuffled.len() - 1);
     let (val_idx, train_idx) = shuffled.split_at(n_val);
 
-    let (net, varmap, start_step, seconds_before, mut log) = if resume
-        && out_dir.join(checkpoint::META_FILE).exists()
-    {
-        let loaded = checkpoint::load(out_dir, dtype, &device)?;
-        let meta = &loaded.meta;
-        if meta.variant != cfg.variant || meta.model != cfg.model {
-            return Err(Error::Checkpoint {
-                path: out_dir.join(checkpoint::META_FILE),
-                reason: format!(
-                    "trained as {:?} with {:?}; resuming needs the same variant and architecture ({:?}, {:?})",
-                    meta.variant, meta.model, cfg.variant, cfg.model
-                ),
-            });
-        }
-        if meta.scene_digest != scene.digest() {
-            return Err(Error::Checkpoint {
-                path: out_dir.join(checkpoint::META_FILE),
-                reason: format!("trained on scene `{}`, not on `{}`", meta.scene, scene.name),
-            });
-        }
-        let log = read_log(&out_dir.join("loss.csv"));
-        (loaded.net, loaded.varmap, meta.step, meta.train_seconds, log)
-    } else {
-        let varmap = VarMap::new();
-        let net = TimeFieldNet::new(&cfg.model, normalization, &varmap, dtype, &device)?;
-        (net, varmap, 0, 0.0, Vec::new())
-    };
+    let (net, varmap, start_step, seconds_before, mut log) =
+        if resume && out_dir.join(checkpoint::META_FILE).exists() {
+            let loaded = checkpoint::load(out_dir, dtype, &device)?;
+            let meta = &loaded.meta;
+            if meta.variant != cfg.variant || meta.model != cfg.model {
+                return Err(Error::Checkpoint {
+                    path: out_dir.join(checkpoint::META_FILE),
+                    kind: CheckpointErrorKind::OtherTraining {
+                        found_variant: meta.variant,
+                        found_model: Box::new(meta.model.clone()),
+                        variant: cfg.variant,
+                        model: Box::new(cfg.model.clone()),
+                    },
+                });
+            }
+            if meta.scene_digest != scene.digest() {
+                return Err(Error::Checkpoint {
+                    path: out_dir.join(checkpoint::META_FILE),
+                    kind: CheckpointErrorKind::OtherScene {
+                        found: meta.scene.clone(),
+                        scene: scene.name.clone(),
+                    },
+                });
+            }
+            let log = read_log(&out_dir.join("loss.csv"));
+            (loaded.net, loaded.varmap, meta.step, meta.train_seconds, log)
+        } else {
+            let varmap = VarMap::new();
+            let net = TimeFieldNet::new(&cfg.model, normalization, &varmap, dtype, &device)?;
+            (net, varmap, 0, 0.0, Vec::new())
+        };
     let params: Vec<Var> = {
         let vars = varmap.data().lock().expect("the var map's lock is not poisoned");
         let mut named: Vec<(&String, &Var)> =
@@ -271,25 +270,6 @@ pub fn train(
         validation,
         log,
     })
-}
-
-fn check_config(cfg: &TrainConfig) -> Result<()> {
-    let bad = |field: &str, value: f64| Error::Training {
-        reason: format!("train.{field} = {value} is out of range"),
-    };
-    if cfg.batch_size == 0 {
-        return Err(bad("batch_size", 0.0));
-    }
-    if cfg.lr.is_nan() || cfg.lr <= 0.0 || !cfg.lr.is_finite() {
-        return Err(bad("lr", cfg.lr));
-    }
-    if !(0.0..1.0).contains(&cfg.validation_fraction) {
-        return Err(bad("validation_fraction", cfg.validation_fraction));
-    }
-    if cfg.checkpoint_every == 0 || cfg.guard_window == 0 {
-        return Err(bad("checkpoint_every / guard_window", 0.0));
-    }
-    Ok(())
 }
 
 fn finite_tuple(data: &Dataset, i: usize) -> bool {

@@ -18,6 +18,7 @@ use std::cell::RefCell;
 
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::shape::SharedShape;
+use pomnetf_geometry::check::{self, SettingError};
 use pomnetf_geometry::math::{Isometry3, Real};
 use pomnetf_geometry::{Object, Scene};
 use serde::Deserialize;
@@ -34,6 +35,13 @@ pub struct CollisionConfig {
     pub margin: Real,
     /// Check the robot against itself. Default: true.
     pub self_collision: bool,
+}
+
+impl CollisionConfig {
+    /// Refuses a margin that is not a finite length at least 0.
+    pub fn check(&self) -> Result<(), SettingError> {
+        check::non_negative("margin", self.margin)
+    }
 }
 
 impl Default for CollisionConfig {

@@ -3,6 +3,8 @@
 
 use std::path::PathBuf;
 
+use pomnetf_geometry::check::SettingError;
+
 /// Result with this crate's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
@@ -53,20 +55,83 @@ pub enum Error {
         /// The joint names in order, comma-separated.
         joints: String,
     },
-    /// A joint value, pose or setting that is not a finite number or is out of its range.
-    #[error("{what} = {value}: {reason}")]
-    InvalidValue {
-        /// What holds the value (`q[3] (panda_joint4)`, `target.x`, `resolution`).
-        what: String,
+    /// A joint value of a configuration `q` that is not finite or outside its joint's limits.
+    #[error("q[{index}] ({joint}) = {value}: {kind}")]
+    JointValue {
+        /// The index in `q`.
+        index: usize,
+        /// The joint's name.
+        joint: String,
         /// The value found.
         value: f64,
-        /// Why it is refused.
-        reason: String,
+        /// What is wrong with it.
+        kind: ValueErrorKind,
     },
+    /// A value for a held (off-chain) joint that the robot lacks or that is out of its range.
+    #[error("held joint `{name}` = {value}: {kind}")]
+    HeldJoint {
+        /// The joint name given.
+        name: String,
+        /// The value given.
+        value: f64,
+        /// What is wrong.
+        kind: HeldJointErrorKind,
+    },
+    /// An IK target with a coordinate that is not finite.
+    #[error("{target}.{coordinate} = {value}: every coordinate of an IK target must be finite")]
+    Target {
+        /// Which target: `target`, or `targets[i]` of a trajectory.
+        target: String,
+        /// `x`, `y`, `z` (translation) or `qx`, `qy`, `qz`, `qw` (rotation).
+        coordinate: &'static str,
+        /// The value found.
+        value: f64,
+    },
+    /// A setting refused by a config's `check()`, named by its dotted path
+    /// (`reach.ik.max_step`).
+    #[error("{0}")]
+    Setting(#[from] SettingError),
     /// A cache file that cannot be used as asked (missing, unreadable, of another schema or
     /// stale), naming the file and why.
     #[error(transparent)]
     Cache(#[from] pomnetf_geometry::cache::CacheError),
+}
+
+/// What is wrong with a joint value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ValueErrorKind {
+    /// Not a finite number.
+    #[error("every joint value must be finite")]
+    NotFinite,
+    /// Outside the joint's limits.
+    #[error("outside the joint's limits [{lower}, {upper}]")]
+    OutsideLimits {
+        /// The lower limit, radians or meters.
+        lower: f64,
+        /// The upper limit.
+        upper: f64,
+    },
+}
+
+/// What is wrong with a held joint's value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum HeldJointErrorKind {
+    /// The robot has no held joint of that name.
+    #[error("the robot has no such joint off its chain (held joints: {held})")]
+    Unknown {
+        /// The held joints' names, comma-separated.
+        held: String,
+    },
+    /// The value is not finite or outside the joint's limits.
+    #[error("outside the joint's limits [{lower}, {upper}]")]
+    OutsideLimits {
+        /// The lower limit, radians or meters.
+        lower: f64,
+        /// The upper limit.
+        upper: f64,
+    },
 }
 
 /// What is wrong with a URDF element.

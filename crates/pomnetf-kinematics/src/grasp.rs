@@ -68,6 +68,7 @@ use nalgebra::{Matrix3, Vector3};
 use parry3d_f64::query::intersection_test;
 use parry3d_f64::shape::Cuboid;
 use pomnetf_geometry::Object;
+use pomnetf_geometry::check::{self, SettingError};
 use pomnetf_geometry::math::{Isometry3, Point3, Real, Rotation3, Translation3, UnitQuaternion};
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
@@ -219,6 +220,21 @@ pub struct GraspConfig {
     pub dedup_distance: Real,
     /// See `dedup_distance`; radians, default 0.2 (11.5 degrees).
     pub dedup_angle: Real,
+}
+
+impl GraspConfig {
+    /// Refuses settings outside their stated ranges: at least one point and one rotation, a
+    /// positive friction, lengths and angles at least 0, `com_weight` in [0, 1].
+    pub fn check(&self) -> std::result::Result<(), SettingError> {
+        check::at_least("n_points", self.n_points, 1)?;
+        check::at_least("n_rotations", self.n_rotations, 1)?;
+        check::positive("friction", self.friction)?;
+        check::non_negative("clearance", self.clearance)?;
+        check::non_negative("width_margin", self.width_margin)?;
+        check::within("com_weight", self.com_weight, 0.0, 1.0)?;
+        check::non_negative("dedup_distance", self.dedup_distance)?;
+        check::non_negative("dedup_angle", self.dedup_angle)
+    }
 }
 
 impl Default for GraspConfig {

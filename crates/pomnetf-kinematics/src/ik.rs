@@ -16,6 +16,7 @@
 //! configuration drawn within the limits.
 
 use nalgebra::{Matrix6, Matrix6xX, Vector6};
+use pomnetf_geometry::check::{self, Rule, SettingError};
 use pomnetf_geometry::math::{Isometry3, Real};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -45,6 +46,17 @@ pub struct IkConfig {
     pub damping: Real,
     /// Seed of the random restarts (used by [`solve`] and [`solve_trajectory`]). Default: 0.
     pub seed: u64,
+}
+
+impl IkConfig {
+    /// Refuses settings with which no solve can succeed or progress: the tolerances and the
+    /// step must be positive, the damping at least 0.
+    pub fn check(&self) -> Result<(), SettingError> {
+        check::positive("position_tolerance", self.position_tolerance)?;
+        check::positive("orientation_tolerance", self.orientation_tolerance)?;
+        check::positive("max_step", self.max_step)?;
+        check::non_negative("damping", self.damping)
+    }
 }
 
 impl Default for IkConfig {
@@ -230,7 +242,7 @@ pub fn solve(
     seed: Option<&[Real]>,
     cfg: &IkConfig,
 ) -> Result<IkOutcome> {
-    check_config(cfg)?;
+    cfg.check().map_err(|e| e.within("ik"))?;
     check_target(base_from_target, "target")?;
     let seed = match seed {
         Some(s) => {
@@ -436,17 +448,15 @@ pub fn solve_trajectory(
     cfg: &IkConfig,
     max_joint_step: Real,
 ) -> Result<TrajectoryOutcome> {
-    check_config(cfg)?;
+    cfg.check().map_err(|e| e.within("ik"))?;
     robot.check_q(seed)?;
     for (i, t) in targets.iter().enumerate() {
         check_target(t, &format!("targets[{i}]"))?;
     }
     if max_joint_step.is_nan() || max_joint_step <= 0.0 {
-        return Err(Error::InvalidValue {
-            what: "max_joint_step".into(),
-            value: max_joint_step,
-            reason: "must be positive".into(),
-        });
+        // +inf (no bound) is allowed.
+        let rule = Rule::Other("must be positive");
+        return Err(SettingError::new("max_joint_step", max_joint_step, rule).into());
     }
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
     let mut ws = IkWorkspace::new(robot);
@@ -492,44 +502,14 @@ fn outcome(q: Vec<Real>, report: IkReport) -> IkOutcome {
     }
 }
 
-/// Refuses settings with which no solve can succeed or progress.
-pub(crate) fn check_config(cfg: &IkConfig) -> Result<()> {
-    let positive = [
-        ("ik.position_tolerance", cfg.position_tolerance),
-        ("ik.orientation_tolerance", cfg.orientation_tolerance),
-        ("ik.max_step", cfg.max_step),
-    ];
-    for (what, value) in positive {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(Error::InvalidValue {
-                what: what.into(),
-                value,
-                reason: "must be positive".into(),
-            });
-        }
-    }
-    if !(cfg.damping.is_finite() && cfg.damping >= 0.0) {
-        return Err(Error::InvalidValue {
-            what: "ik.damping".into(),
-            value: cfg.damping,
-            reason: "must be at least 0".into(),
-        });
-    }
-    Ok(())
-}
-
 fn check_target(target: &Isometry3<Real>, what: &str) -> Result<()> {
     let t = target.translation.vector;
     let r = target.rotation.coords;
-    for (name, v) in
+    for (coordinate, value) in
         [("x", t.x), ("y", t.y), ("z", t.z), ("qx", r.x), ("qy", r.y), ("qz", r.z), ("qw", r.w)]
     {
-        if !v.is_finite() {
-            return Err(Error::InvalidValue {
-                what: format!("{what}.{name}"),
-                value: v,
-                reason: "every coordinate of an IK target must be finite".into(),
-            });
+        if !value.is_finite() {
+            return Err(Error::Target { target: what.to_string(), coordinate, value });
         }
     }
     Ok(())

@@ -7,6 +7,7 @@
 //! the waypoint itself included; waypoint 0 is checked alone).
 
 use pomnetf_geometry::Scene;
+use pomnetf_geometry::check::{self, SettingError};
 use pomnetf_geometry::math::Real;
 use serde::Deserialize;
 
@@ -28,6 +29,17 @@ pub struct PathCheckConfig {
     /// The collision checks. Default: `CollisionConfig::default()` (no margin, self-collision
     /// on).
     pub collision: CollisionConfig,
+}
+
+impl PathCheckConfig {
+    /// Refuses settings that cannot check a path: the steps must be positive, the limit
+    /// tolerance at least 0, and the collision checks' own.
+    pub fn check(&self) -> Result<(), SettingError> {
+        check::positive("max_joint_step", self.max_joint_step)?;
+        check::positive("resolution", self.resolution)?;
+        check::non_negative("limit_tolerance", self.limit_tolerance)?;
+        self.collision.check().map_err(|e| e.within("collision"))
+    }
 }
 
 impl Default for PathCheckConfig {

@@ -19,6 +19,7 @@ use std::time::Instant;
 
 use parry3d_f64::shape::SharedShape;
 use pomnetf_geometry::cache::{Artefact, CacheError, Miss, Stamp, Status, file_stem};
+use pomnetf_geometry::check::{self, Rule, SettingError};
 use pomnetf_geometry::math::{
     Isometry3, Point3, Real, Rotation3, Translation3, UnitQuaternion, Vector3,
 };
@@ -59,6 +60,22 @@ pub struct ReachConfig {
     pub collision: CollisionConfig,
     /// How positions between nodes are looked up. Default: trilinear.
     pub lookup: Lookup,
+}
+
+impl ReachConfig {
+    /// Refuses settings that cannot make a map: the IK's and collision checks' own, a
+    /// resolution that is not a positive length, a number of directions other than 6, 14, 18
+    /// or 26.
+    pub fn check(&self) -> std::result::Result<(), SettingError> {
+        self.ik.check().map_err(|e| e.within("ik"))?;
+        self.collision.check().map_err(|e| e.within("collision"))?;
+        check::positive("resolution", self.resolution)?;
+        if ![6, 14, 18, 26].contains(&self.directions) {
+            let rule = Rule::OneOf("6, 14, 18, 26".into());
+            return Err(SettingError::new("directions", self.directions, rule));
+        }
+        Ok(())
+    }
 }
 
 impl Default for ReachConfig {
@@ -134,7 +151,7 @@ impl ReachMap {
         cfg: &ReachConfig,
         progress: &dyn Progress,
     ) -> Result<ReachMap> {
-        check_config(cfg)?;
+        cfg.check().map_err(|e| e.within("reach"))?;
         let started = Instant::now();
         let ws = &scene.workspace;
         let extent = ws.maxs - ws.mins;
@@ -189,7 +206,7 @@ impl ReachMap {
         cache_dir: &Path,
         progress: &dyn Progress,
     ) -> Result<(ReachMap, Status)> {
-        check_config(cfg)?;
+        cfg.check().map_err(|e| e.within("reach"))?;
         let artefact = ReachMap::artefact(robot, scene, cfg, cache_dir);
         let (mut map, status) = artefact.get_or_make(
             decode,
@@ -208,7 +225,7 @@ impl ReachMap {
         cfg: &ReachConfig,
         cache_dir: &Path,
     ) -> Result<ReachMap> {
-        check_config(cfg)?;
+        cfg.check().map_err(|e| e.within("reach"))?;
         let mut map = ReachMap::artefact(robot, scene, cfg, cache_dir).load(decode)?;
         map.lookup = cfg.lookup;
         Ok(map)
@@ -588,25 +605,6 @@ fn tool_body_and_wrist(robot: &Robot) -> (PosedShapes, (Point3<Real>, Real)) {
         .sum();
     let wrist = Point3::from((tool_from_base * frames[last.frame]).translation.vector);
     (shapes, (wrist, robot.reach_bound() - beyond + 1e-9))
-}
-
-fn check_config(cfg: &ReachConfig) -> Result<()> {
-    crate::ik::check_config(&cfg.ik)?;
-    if !(cfg.resolution.is_finite() && cfg.resolution > 0.0) {
-        return Err(Error::InvalidValue {
-            what: "reach.resolution".into(),
-            value: cfg.resolution,
-            reason: "must be a positive length in meters".into(),
-        });
-    }
-    if ![6, 14, 18, 26].contains(&cfg.directions) {
-        return Err(Error::InvalidValue {
-            what: "reach.directions".into(),
-            value: cfg.directions as f64,
-            reason: "must be 6, 14, 18 or 26".into(),
-        });
-    }
-    Ok(())
 }
 
 fn cache_key(robot: &Robot, scene: &Scene, cfg: &ReachConfig) -> CacheKey {

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use pomnetf_geometry::math::{Isometry3, Real, Vector3};
 use rand::Rng;
 
-use crate::error::{Error, Result, UrdfErrorKind};
+use crate::error::{Error, HeldJointErrorKind, Result, UrdfErrorKind, ValueErrorKind};
 pub use crate::model::{Frame, HeldJoint, Joint, JointKind, LinkShape, ShapeSource};
 use crate::touch::default_self_pairs;
 
@@ -253,10 +253,11 @@ impl Robot {
         }
         for (i, (value, joint)) in q.iter().zip(&self.joints).enumerate() {
             if !value.is_finite() {
-                return Err(Error::InvalidValue {
-                    what: format!("q[{i}] ({})", joint.name),
+                return Err(Error::JointValue {
+                    index: i,
+                    joint: joint.name.clone(),
                     value: *value,
-                    reason: "every joint value must be finite".into(),
+                    kind: ValueErrorKind::NotFinite,
                 });
             }
         }
@@ -268,13 +269,11 @@ impl Robot {
         self.check_q(q)?;
         for (i, (value, joint)) in q.iter().zip(&self.joints).enumerate() {
             if *value < joint.lower || *value > joint.upper {
-                return Err(Error::InvalidValue {
-                    what: format!("q[{i}] ({})", joint.name),
+                return Err(Error::JointValue {
+                    index: i,
+                    joint: joint.name.clone(),
                     value: *value,
-                    reason: format!(
-                        "outside the joint's limits [{}, {}]",
-                        joint.lower, joint.upper
-                    ),
+                    kind: ValueErrorKind::OutsideLimits { lower: joint.lower, upper: joint.upper },
                 });
             }
         }
@@ -347,20 +346,19 @@ impl Robot {
     /// opens the hand to width `w`.
     pub fn with_held_joint(mut self, name: &str, value: Real) -> Result<Robot> {
         let index =
-            self.held.iter().position(|h| h.name == name).ok_or_else(|| Error::InvalidValue {
-                what: format!("held joint `{name}`"),
+            self.held.iter().position(|h| h.name == name).ok_or_else(|| Error::HeldJoint {
+                name: name.to_string(),
                 value,
-                reason: format!(
-                    "the robot has no such joint off its chain (held joints: {})",
-                    self.held.iter().map(|h| h.name.as_str()).collect::<Vec<_>>().join(", ")
-                ),
+                kind: HeldJointErrorKind::Unknown {
+                    held: self.held.iter().map(|h| h.name.as_str()).collect::<Vec<_>>().join(", "),
+                },
             })?;
         let h = &self.held[index];
         if !value.is_finite() || value < h.lower || value > h.upper {
-            return Err(Error::InvalidValue {
-                what: format!("held joint `{name}`"),
+            return Err(Error::HeldJoint {
+                name: name.to_string(),
                 value,
-                reason: format!("outside the joint's limits [{}, {}]", h.lower, h.upper),
+                kind: HeldJointErrorKind::OutsideLimits { lower: h.lower, upper: h.upper },
             });
         }
         self.held[index].value = value;

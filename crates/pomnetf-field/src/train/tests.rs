@@ -405,3 +405,35 @@ fn the_default_model_trains_to_the_same_weights_every_time() {
         assert!(weights() == first, "the default model trained to other weights");
     }
 }
+
+/// Settings are refused by their dotted path, built by the configs that hold them.
+#[test]
+fn bad_settings_are_named_by_their_path() {
+    let scene = empty_scene();
+    let data = dataset(&scene, 50);
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            TrainConfig { batch_size: 0, ..small_train(10) },
+            "train.batch_size = 0: must be at least 1",
+        ),
+        (TrainConfig { lr: f64::NAN, ..small_train(10) }, "train.lr = NaN"),
+        (
+            TrainConfig { validation_fraction: 1.0, ..small_train(10) },
+            "train.validation_fraction = 1: must lie in [0, 1)",
+        ),
+        (TrainConfig { guard_window: 0, ..small_train(10) }, "train.guard_window = 0"),
+        (
+            TrainConfig {
+                model: ModelConfig { shape_dim: 0, ..ModelConfig::default() },
+                ..small_train(10)
+            },
+            "train.model.shape_dim = 0: must be at least 1",
+        ),
+    ];
+    for (cfg, want) in cases {
+        let err = train(&scene, &data, &cfg, dir.path(), false, &Silent).unwrap_err();
+        assert!(matches!(err, Error::Setting(_)), "{err:?}");
+        assert!(err.to_string().starts_with(want), "{err}");
+    }
+}

@@ -222,3 +222,36 @@ fn unknown_robot_name() {
             .exists()
     );
 }
+
+/// Every config's `check()` names the refused setting by its dotted path, built by the configs
+/// that hold it.
+#[test]
+fn configs_name_refused_settings_by_their_path() {
+    use pomnetf_kinematics::grasp::GraspConfig;
+    use pomnetf_kinematics::{CollisionConfig, PathCheckConfig, ReachConfig};
+    let reach = ReachConfig {
+        ik: IkConfig { max_step: -1.0, ..IkConfig::default() },
+        ..ReachConfig::default()
+    };
+    let err = reach.check().unwrap_err().within("reach");
+    assert_eq!(err.to_string(), "reach.ik.max_step = -1: must be a positive finite number");
+    let path = PathCheckConfig {
+        collision: CollisionConfig { margin: Real::NAN, ..CollisionConfig::default() },
+        ..PathCheckConfig::default()
+    };
+    assert_eq!(path.check().unwrap_err().path(), "collision.margin");
+    let path = PathCheckConfig { resolution: 0.0, ..PathCheckConfig::default() };
+    assert_eq!(path.check().unwrap_err().path(), "resolution");
+    let grasp = GraspConfig { com_weight: 1.5, ..GraspConfig::default() };
+    assert_eq!(grasp.check().unwrap_err().to_string(), "com_weight = 1.5: must lie in [0, 1]");
+    for ok in [
+        ReachConfig::default().check(),
+        PathCheckConfig::default().check(),
+        GraspConfig::default().check(),
+        IkConfig::default().check(),
+    ] {
+        assert_eq!(ok, Ok(()));
+    }
+    let err = ReachConfig { directions: 7, ..ReachConfig::default() }.check().unwrap_err();
+    assert_eq!(err.to_string(), "directions = 7: must be one of 6, 14, 18, 26");
+}
