@@ -62,6 +62,14 @@ pub fn box_obstacle(name: &str, size: [f64; 3], xyz: [f64; 3], extra: &str) -> S
     )
 }
 
+/// One `[[obstacles]]` sphere table: `name`, `radius` and center `xyz` (m), and more lines as
+/// written in `extra`.
+pub fn sphere_obstacle(name: &str, radius: f64, xyz: [f64; 3], extra: &str) -> String {
+    format!(
+        "[[obstacles]]\nname = \"{name}\"\nkind = \"sphere\"\nradius = {radius:?}\nxyz = {xyz:?}\n{extra}"
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -16,9 +16,13 @@ pub(crate) fn grasps_sample(c: &mut Criterion) {
     c.bench_function("grasps_sample", |b| {
         b.iter(|| black_box(sample_grasps_seeded(black_box(&mug), &gripper, &cfg, 0)))
     });
-    let ycb = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/assets/ycb"));
+    let Some(ycb_mug) = pomnetf_testkit::shared("assets/ycb/025_mug.obj", "grasps_sample_ycb_mug")
+    else {
+        return;
+    };
+    let ycb = ycb_mug.parent().unwrap_or(Path::new("."));
     let pieces = CollisionModel::ConvexPieces(ycb.join("convex/025_mug.obj"));
-    match Object::from_mesh_file(&ycb.join("025_mug.obj"), &pieces) {
+    match Object::from_mesh_file(&ycb_mug, &pieces) {
         Ok(mug) => {
             c.bench_function("grasps_sample_ycb_mug", |b| {
                 b.iter(|| black_box(sample_grasps_seeded(black_box(&mug), &gripper, &cfg, 0)))

@@ -2,29 +2,21 @@ use super::*;
 use crate::fk::fk;
 use parry3d_f64::shape::SharedShape;
 use pomnetf_geometry::math::{Translation3, UnitQuaternion, Vector3};
+use pomnetf_testkit::{box_obstacle, scene_toml};
 use std::path::{Path, PathBuf};
 
-const TABLE: &str = r#"
-schema = 1
-name = "table"
-[workspace]
-min = [0.3, -0.3, 0.0]
-max = [0.7, 0.3, 0.5]
-[robot]
-base_xyz = [0.0, 0.0, 0.0]
-[speed]
-d_min = 0.005
-d_max = 0.05
-s_const = 1.0
-[[obstacles]]
-name = "table"
-kind = "box"
-size = [1.5, 1.5, 0.04]
-xyz = [0.3, 0.0, -0.02]
-"#;
+/// The Panda's workspace above a table top at z = 0.
+fn table_toml() -> String {
+    scene_toml(
+        "table",
+        [0.3, -0.3, 0.0],
+        [0.7, 0.3, 0.5],
+        &box_obstacle("table", [1.5, 1.5, 0.04], [0.3, 0.0, -0.02], ""),
+    )
+}
 
 fn table() -> Scene {
-    Scene::from_toml_str(TABLE, Path::new("table.toml"), Path::new(".")).unwrap()
+    Scene::from_toml_str(&table_toml(), Path::new("table.toml"), Path::new(".")).unwrap()
 }
 
 /// A configuration with the TCP at `(0.5, 0, z)` pointing down, by IK.

@@ -28,14 +28,21 @@ fn warm_start_converges_in_a_few_iterations() {
 fn solutions_respect_the_joint_limits() {
     let robot = Robot::panda();
     let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut solved = 0;
     for case in 0..50 {
         let target = tool_pose(&robot, &robot.random_q(&mut rng));
         let cfg = IkConfig { seed: case, ..IkConfig::default() };
         match solve(&robot, &target, None, &cfg).unwrap() {
-            IkOutcome::Solved(s) => assert!(robot.within_limits(&s.q)),
+            IkOutcome::Solved(s) => {
+                assert!(robot.within_limits(&s.q));
+                solved += 1;
+            }
             IkOutcome::Failed(f) => assert!(robot.within_limits(&f.best_q)),
         }
     }
+    // The targets are reachable (FK of configurations within the limits): the limits are
+    // checked on solutions, not only on failures.
+    assert_eq!(solved, 50, "every reachable target is solved with these seeds");
 }
 
 #[test]
@@ -84,13 +91,11 @@ fn residual_is_distance_and_angle() {
     assert!(!r.within(&IkConfig::default()));
 }
 
-/// The round trip at scale (POMNETF_SLOW_TESTS=1): 5000 random configurations, each solved
-/// from a random seed; prints the rate and the mean cost.
+/// The round trip at scale (`cargo test -p pomnetf-kinematics -- --ignored`): 5000 random
+/// configurations, each solved from a random seed; prints the rate and the mean cost.
 #[test]
+#[ignore = "slow: 5000 IK solves with restarts"]
 fn slow_round_trip_5000() {
-    if std::env::var("POMNETF_SLOW_TESTS").as_deref() != Ok("1") {
-        return;
-    }
     let robot = Robot::panda();
     let n = 5000;
     let mut rng = ChaCha8Rng::seed_from_u64(2024);

@@ -1,25 +1,13 @@
 use super::*;
+use pomnetf_testkit::{scene_toml, sphere_obstacle};
 use std::path::Path;
 
 /// A small ball where the ready pose's TCP is.
-const BALL: &str = r#"
-schema = 1
-name = "ball"
-[workspace]
-min = [0.2, -0.3, 0.2]
-max = [0.6, 0.3, 0.6]
-[robot]
-base_xyz = [0.0, 0.0, 0.0]
-[speed]
-d_min = 0.005
-d_max = 0.05
-s_const = 1.0
-[[obstacles]]
-name = "ball"
-kind = "sphere"
-radius = 0.03
-xyz = [0.307, 0.0, 0.487]
-"#;
+fn ball_scene() -> Scene {
+    let ball = sphere_obstacle("ball", 0.03, [0.307, 0.0, 0.487], "");
+    let text = scene_toml("ball", [0.2, -0.3, 0.2], [0.6, 0.3, 0.6], &ball);
+    Scene::from_toml_str(&text, Path::new("ball.toml"), Path::new(".")).unwrap()
+}
 
 fn ready(q1: Real) -> Vec<Real> {
     vec![q1, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
@@ -28,7 +16,7 @@ fn ready(q1: Real) -> Vec<Real> {
 #[test]
 fn collisions_between_free_waypoints_are_found_at_the_resolution() {
     let robot = Robot::panda();
-    let scene = Scene::from_toml_str(BALL, Path::new("ball.toml"), Path::new(".")).unwrap();
+    let scene = ball_scene();
     let path = [ready(-0.45), ready(0.45)];
     let cfg = PathCheckConfig { max_joint_step: 1.0, ..PathCheckConfig::default() };
     let PathCheck::Invalid(f) = check_joint_path(&robot, &scene, &path, None, &cfg) else {
@@ -52,7 +40,7 @@ fn collisions_between_free_waypoints_are_found_at_the_resolution() {
 #[test]
 fn failures_are_described_with_names() {
     let robot = Robot::panda();
-    let scene = Scene::from_toml_str(BALL, Path::new("ball.toml"), Path::new(".")).unwrap();
+    let scene = ball_scene();
     let f = PathFailure { index: 3, kind: PathFailureKind::NotFinite { joint: 6 } };
     assert_eq!(f.describe(&robot, &scene), "waypoint 3: `panda_joint7` is not finite");
     let nan = vec![0.0, -0.785, 0.0, -2.356, 0.0, Real::NAN, 0.785];

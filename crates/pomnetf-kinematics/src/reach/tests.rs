@@ -80,13 +80,12 @@ fn write_and_read_round_trip() {
     assert!(err.contains("11 values for a [3, 2, 2] grid"), "{err}");
 }
 
-/// The 2 cm maps of the built-in scenes (POMNETF_SLOW_TESTS=1): most of each workspace is
-/// reachable, nearly all of it away from obstacles. Prints the shares and build times.
+/// The 2 cm maps of the built-in scenes (`cargo test -p pomnetf-kinematics -- --ignored`):
+/// most of each workspace is reachable, nearly all of it away from obstacles. Prints the shares
+/// and build times.
 #[test]
+#[ignore = "slow: the 2 cm maps of every built-in scene"]
 fn slow_builtin_scenes_are_mostly_reachable() {
-    if std::env::var("POMNETF_SLOW_TESTS").as_deref() != Ok("1") {
-        return;
-    }
     let robot = Robot::panda();
     // A ball of 5 cm radius: nodes where it is free are 5 cm from every obstacle.
     let ball = pomnetf_geometry::Object::from_parts(

@@ -37,15 +37,12 @@ fn box_object(name: &str, size: [Real; 3]) -> Object {
     Object::from_parts(name, PathBuf::from(format!("test:{name}")), parts, None).unwrap()
 }
 
-/// The folder of the YCB meshes, or `None` (after a loud SKIP line) when it is absent.
+/// The folder of the YCB meshes (`../shared/assets/ycb`, the folder of its `025_mug.obj`), or
+/// `None` after a SKIP line when it is absent ([`pomnetf_testkit::shared`]).
+#[track_caller]
 fn ycb_dir(test: &str) -> Option<PathBuf> {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/assets/ycb"));
-    if dir.join("025_mug.obj").exists() {
-        Some(dir)
-    } else {
-        eprintln!("SKIP {test}: {} not found; this test needs ../shared/assets/ycb", dir.display());
-        None
-    }
+    let mug = pomnetf_testkit::shared("assets/ycb/025_mug.obj", test)?;
+    Some(mug.parent().expect("a file in a folder").to_path_buf())
 }
 
 fn ycb_object(dir: &Path, name: &str, pieces: bool) -> Object {

@@ -7,20 +7,11 @@ mod panda;
 mod path_check;
 mod reach_map;
 
-/// `../shared/assets/robots/panda` beside the repository, or `None` after a loud SKIP line
-/// naming `test` when it is absent.
+/// `../shared/assets/robots/panda` beside the repository (the folder of its `panda.urdf`), or
+/// `None` after a SKIP line naming `test` when it is absent (a failure with
+/// `POMNETF_REQUIRE_SHARED=1`: [`pomnetf_testkit::shared`]).
+#[track_caller]
 fn shared_panda(test: &str) -> Option<std::path::PathBuf> {
-    let dir = std::path::PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/assets/robots/panda"
-    ));
-    if dir.join("panda.urdf").exists() {
-        Some(dir)
-    } else {
-        eprintln!(
-            "SKIP {test}: {} not found; it needs ../shared beside the repository",
-            dir.display()
-        );
-        None
-    }
+    let urdf = pomnetf_testkit::shared("assets/robots/panda/panda.urdf", test)?;
+    Some(urdf.parent().expect("a file in a folder").to_path_buf())
 }

@@ -7,31 +7,14 @@ use pomnetf_geometry::Scene;
 use pomnetf_kinematics::collision::Contact;
 use pomnetf_kinematics::path::{PathFailureKind, check_joint_path};
 use pomnetf_kinematics::{PathCheck, PathCheckConfig, Robot};
+use pomnetf_testkit::{box_obstacle, scene_toml};
 
 /// The Panda on a table with a block in front of it.
-const SCENE: &str = r#"
-schema = 1
-name = "block"
-[workspace]
-min = [0.3, -0.3, 0.0]
-max = [0.7, 0.3, 0.5]
-[robot]
-base_xyz = [0.0, 0.0, 0.0]
-[speed]
-d_min = 0.005
-d_max = 0.05
-s_const = 1.0
-[[obstacles]]
-name = "table"
-kind = "box"
-size = [1.5, 1.5, 0.04]
-xyz = [0.3, 0.0, -0.02]
-[[obstacles]]
-name = "block"
-kind = "box"
-size = [0.2, 0.2, 0.2]
-xyz = [0.55, 0.0, 0.3]
-"#;
+fn scene_text() -> String {
+    let obstacles = box_obstacle("table", [1.5, 1.5, 0.04], [0.3, 0.0, -0.02], "")
+        + &box_obstacle("block", [0.2, 0.2, 0.2], [0.55, 0.0, 0.3], "");
+    scene_toml("block", [0.3, -0.3, 0.0], [0.7, 0.3, 0.5], &obstacles)
+}
 
 fn ready() -> Vec<f64> {
     vec![0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
@@ -39,7 +22,8 @@ fn ready() -> Vec<f64> {
 
 #[track_caller]
 fn check(path: &[Vec<f64>], want: Option<(usize, &str)>) {
-    let scene = Scene::from_toml_str(SCENE, Path::new("block.toml"), Path::new(".")).unwrap();
+    let scene =
+        Scene::from_toml_str(&scene_text(), Path::new("block.toml"), Path::new(".")).unwrap();
     let robot = Robot::panda();
     let res = check_joint_path(&robot, &scene, path, None, &PathCheckConfig::default());
     match (res, want) {
@@ -91,7 +75,8 @@ fn a_configuration_in_collision_is_refused() {
         q[3] = -2.356 + 0.2 * i as f64;
         path.push(q);
     }
-    let scene = Scene::from_toml_str(SCENE, Path::new("block.toml"), Path::new(".")).unwrap();
+    let scene =
+        Scene::from_toml_str(&scene_text(), Path::new("block.toml"), Path::new(".")).unwrap();
     let robot = Robot::panda();
     let PathCheck::Invalid(f) =
         check_joint_path(&robot, &scene, &path, None, &PathCheckConfig::default())

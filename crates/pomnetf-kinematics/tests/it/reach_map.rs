@@ -9,28 +9,11 @@ use pomnetf_geometry::progress::Silent;
 use pomnetf_geometry::{Pose, Reachability, Scene};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::reach::{Lookup, ReachConfig, ReachMap};
+use pomnetf_testkit::{box_obstacle, scene_toml};
 
 fn scene(block_x: f64) -> Scene {
-    let text = format!(
-        r#"
-schema = 1
-name = "small"
-[workspace]
-min = [0.35, -0.1, 0.1]
-max = [0.55, 0.1, 0.3]
-[robot]
-base_xyz = [0.0, 0.0, 0.0]
-[speed]
-d_min = 0.005
-d_max = 0.05
-s_const = 1.0
-[[obstacles]]
-name = "block"
-kind = "box"
-size = [0.1, 0.1, 0.1]
-xyz = [{block_x}, 0.1, 0.1]
-"#
-    );
+    let block = box_obstacle("block", [0.1, 0.1, 0.1], [block_x, 0.1, 0.1], "");
+    let text = scene_toml("small", [0.35, -0.1, 0.1], [0.55, 0.1, 0.3], &block);
     Scene::from_toml_str(&text, Path::new("small.toml"), Path::new(".")).unwrap()
 }
 
