@@ -4,6 +4,7 @@ use parry3d_f64::shape::SharedShape;
 use pomnetf_geometry::load::TriangleMesh;
 
 use super::*;
+use crate::grasp::surface::Surface;
 
 /// A box object of full side lengths `size`, its surface wound inward when `inward`.
 fn box_object(size: [Real; 3], inward: bool) -> Object {

@@ -1,4 +1,6 @@
 use super::*;
+use parry3d_f64::shape::SharedShape;
+use pomnetf_geometry::math::Isometry3;
 
 #[test]
 fn approach_rotations_are_frames_along_the_directions() {

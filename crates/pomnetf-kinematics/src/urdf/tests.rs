@@ -1,4 +1,6 @@
 use super::*;
+use crate::robot::{JointKind, ShapeSource};
+use pomnetf_geometry::Primitive;
 
 fn load(text: &str, opts: &LoadOptions) -> Result<Robot> {
     Robot::from_urdf_str(text, Path::new("t.urdf"), Path::new("."), opts)
