@@ -202,26 +202,108 @@ pub enum UrdfErrorKind {
         /// The joint type or feature.
         kind: String,
     },
-    /// A joint's axis, origin or limits are not usable.
-    #[error("{reason}")]
-    InvalidJoint {
-        /// What is wrong.
-        reason: String,
+    /// A link or joint name used twice.
+    #[error("the {what} is defined twice")]
+    Duplicate {
+        /// `link` or `joint`.
+        what: &'static str,
     },
+    /// A joint's axis, origin or limits are not usable.
+    #[error("{0}")]
+    InvalidJoint(JointProblem),
     /// A collision geometry's dimensions are not usable.
-    #[error("collision geometry {index}: {reason}")]
+    #[error("collision geometry {index}: {problem}")]
     InvalidGeometry {
         /// Index of the `<collision>` element in its link.
         index: usize,
         /// What is wrong.
-        reason: String,
+        problem: GeometryProblem,
     },
     /// A collision mesh that cannot be found or read.
-    #[error("collision mesh `{filename}`: {reason}")]
+    #[error("collision mesh `{filename}`: {problem}")]
     Mesh {
         /// The filename as written in the URDF.
         filename: String,
-        /// What went wrong: the resolved path and the loader's message, or where it was looked for.
-        reason: String,
+        /// What went wrong.
+        problem: MeshProblem,
+    },
+}
+
+/// What is wrong with a URDF joint.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum JointProblem {
+    /// The `<origin>` has a coordinate that is not finite.
+    #[error("the origin is not finite")]
+    NonFiniteOrigin,
+    /// The `<axis>` is zero or not finite.
+    #[error("the axis {axis:?} is not a direction")]
+    NotADirection {
+        /// The axis as written.
+        axis: [f64; 3],
+    },
+    /// A revolute or prismatic joint without `<limit>`.
+    #[error("a {kind} joint needs <limit lower=.. upper=.. effort=.. velocity=..>")]
+    MissingLimits {
+        /// The joint's kind (`revolute`, `prismatic`).
+        kind: &'static str,
+    },
+    /// `lower > upper`, or a limit that is not a number.
+    #[error("the limits lower = {lower}, upper = {upper} are not an interval")]
+    NotAnInterval {
+        /// The lower limit.
+        lower: f64,
+        /// The upper limit.
+        upper: f64,
+    },
+}
+
+/// What is wrong with a URDF `<collision>` geometry.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GeometryProblem {
+    /// The `<origin>` has a coordinate that is not finite.
+    #[error("the origin is not finite")]
+    NonFiniteOrigin,
+    /// A dimension that must be positive is not.
+    #[error("{field} = {value}: must be positive")]
+    NotPositive {
+        /// The dimension (`radius`, `length`, `size[0]`, ...).
+        field: &'static str,
+        /// The value found.
+        value: f64,
+    },
+    /// A dimension that must be at least 0 is not.
+    #[error("{field} = {value}: must be at least 0")]
+    Negative {
+        /// The dimension (`length` of a capsule).
+        field: &'static str,
+        /// The value found.
+        value: f64,
+    },
+    /// A mesh scale with a zero or non-finite factor.
+    #[error("mesh scale {scale:?}: must be finite and non-zero")]
+    BadScale {
+        /// The scale as written.
+        scale: [f64; 3],
+    },
+}
+
+/// Why a collision mesh gives no shape.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MeshProblem {
+    /// No file was found for the filename: where it was looked for
+    /// ([`resolve_mesh`](crate::urdf::resolve_mesh)'s answer).
+    #[error("{0}")]
+    NotFound(String),
+    /// The file was found but does not read as a mesh: the loader's message.
+    #[error("{0}")]
+    Unreadable(String),
+    /// The mesh is flat or degenerate.
+    #[error("{}: the mesh is flat or degenerate, so it has no convex hull", path.display())]
+    Flat {
+        /// The mesh file.
+        path: PathBuf,
     },
 }

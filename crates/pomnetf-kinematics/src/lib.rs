@@ -28,7 +28,10 @@ mod touch;
 pub mod urdf;
 
 pub use collision::{Attached, CollisionConfig, Contact, ToolBody};
-pub use error::{Error, Result, UrdfErrorKind};
+pub use error::{
+    Error, GeometryProblem, HeldJointErrorKind, JointProblem, MeshProblem, Result, UrdfErrorKind,
+    ValueErrorKind,
+};
 pub use fk::{fk_into, jacobian_into, tool_pose};
 pub use grasp::{Grasp, GraspConfig, Gripper};
 pub use ik::{IkConfig, IkOutcome, Residual};

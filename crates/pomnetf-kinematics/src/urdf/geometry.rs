@@ -8,7 +8,7 @@ use pomnetf_geometry::Primitive;
 use pomnetf_geometry::math::{Point3, Real, Vector3};
 
 use super::{Ctx, link_element, pose_of};
-use crate::error::{Result, UrdfErrorKind};
+use crate::error::{GeometryProblem, MeshProblem, Result, UrdfErrorKind};
 use crate::robot::{LinkShape, ShapeSource};
 
 /// The collision shapes of a link.
@@ -16,15 +16,16 @@ pub(super) fn link_shapes(ctx: &Ctx<'_>, link: &urdf_rs::Link) -> Result<Vec<Lin
     let mut res = Vec::with_capacity(link.collision.len());
     for (index, collision) in link.collision.iter().enumerate() {
         let element = link_element(&link.name);
-        let invalid =
-            |reason: String| ctx.err(&element, UrdfErrorKind::InvalidGeometry { index, reason });
+        let invalid = |problem: GeometryProblem| {
+            ctx.err(&element, UrdfErrorKind::InvalidGeometry { index, problem })
+        };
         let origin =
-            pose_of(&collision.origin).ok_or_else(|| invalid("the origin is not finite".into()))?;
-        let positive = |what: &str, v: Real| -> Result<Real> {
-            if v.is_finite() && v > 0.0 {
-                Ok(v)
+            pose_of(&collision.origin).ok_or_else(|| invalid(GeometryProblem::NonFiniteOrigin))?;
+        let positive = |field: &'static str, value: Real| -> Result<Real> {
+            if value.is_finite() && value > 0.0 {
+                Ok(value)
             } else {
-                Err(invalid(format!("{what} = {v}: must be positive")))
+                Err(invalid(GeometryProblem::NotPositive { field, value }))
             }
         };
         let primitive = match &collision.geometry {
@@ -46,7 +47,8 @@ pub(super) fn link_shapes(ctx: &Ctx<'_>, link: &urdf_rs::Link) -> Result<Vec<Lin
                 // `length` is the cylindrical part between the caps' centers (as in SDF).
                 let radius = positive("radius", *radius)?;
                 if !(length.is_finite() && *length >= 0.0) {
-                    return Err(invalid(format!("length = {length}: must be at least 0")));
+                    let problem = GeometryProblem::Negative { field: "length", value: *length };
+                    return Err(invalid(problem));
                 }
                 Some(Primitive::Capsule { radius, height: length + 2.0 * radius })
             }
@@ -69,24 +71,22 @@ pub(super) fn link_shapes(ctx: &Ctx<'_>, link: &urdf_rs::Link) -> Result<Vec<Lin
         };
         let scale = scale.map_or([1.0; 3], |s| s.0);
         if !scale.iter().all(|s| s.is_finite() && *s != 0.0) {
-            return Err(invalid(format!("mesh scale {scale:?}: must be finite and non-zero")));
+            return Err(invalid(GeometryProblem::BadScale { scale }));
         }
-        let mesh_err = |reason: String| {
-            ctx.err(&element, UrdfErrorKind::Mesh { filename: filename.clone(), reason })
+        let mesh_err = |problem: MeshProblem| {
+            ctx.err(&element, UrdfErrorKind::Mesh { filename: filename.clone(), problem })
         };
-        let path = resolve_mesh(filename, ctx.dir, &ctx.opts.package_paths).map_err(mesh_err)?;
-        let mesh = pomnetf_geometry::load::mesh(&path).map_err(|e| mesh_err(e.to_string()))?;
+        let path = resolve_mesh(filename, ctx.dir, &ctx.opts.package_paths)
+            .map_err(|e| mesh_err(MeshProblem::NotFound(e)))?;
+        let mesh = pomnetf_geometry::load::mesh(&path)
+            .map_err(|e| mesh_err(MeshProblem::Unreadable(e.to_string())))?;
         let points: Vec<Point3<Real>> = mesh
             .vertices
             .iter()
             .map(|v| Point3::new(v.x * scale[0], v.y * scale[1], v.z * scale[2]))
             .collect();
-        let shape = SharedShape::convex_hull(&points).ok_or_else(|| {
-            mesh_err(format!(
-                "{}: the mesh is flat or degenerate, so it has no convex hull",
-                path.display()
-            ))
-        })?;
+        let shape = SharedShape::convex_hull(&points)
+            .ok_or_else(|| mesh_err(MeshProblem::Flat { path: path.clone() }))?;
         let hull_vertices = shape.as_convex_polyhedron().map_or(0, |p| p.points().len());
         res.push(LinkShape {
             link_from_shape: origin,

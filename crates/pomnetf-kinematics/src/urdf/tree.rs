@@ -9,7 +9,7 @@ use pomnetf_geometry::math::{Isometry3, Real, Vector3};
 
 use super::geometry::link_shapes;
 use super::{Ctx, joint_element, link_element, pose_of};
-use crate::error::{Result, UrdfErrorKind};
+use crate::error::{JointProblem, Result, UrdfErrorKind};
 use crate::robot::{Frame, HeldJoint, Joint, JointKind, Robot, RobotParts, ShapeSource};
 
 /// Builds the robot from a parsed URDF: checks the tree, picks base and tool, orders frames.
@@ -17,10 +17,9 @@ pub(super) fn build(ctx: &Ctx<'_>, urdf: &urdf_rs::Robot) -> Result<Robot> {
     let mut link_index: HashMap<&str, usize> = HashMap::new();
     for (i, link) in urdf.links.iter().enumerate() {
         if link_index.insert(link.name.as_str(), i).is_some() {
-            return Err(ctx.err(
-                link_element(&link.name),
-                UrdfErrorKind::Parse { message: "the link is defined twice".into() },
-            ));
+            return Err(
+                ctx.err(link_element(&link.name), UrdfErrorKind::Duplicate { what: "link" })
+            );
         }
     }
     // parent_joint[link] = the joint whose child it is.
@@ -29,10 +28,9 @@ pub(super) fn build(ctx: &Ctx<'_>, urdf: &urdf_rs::Robot) -> Result<Robot> {
     let mut joint_names: HashMap<&str, usize> = HashMap::new();
     for (j, joint) in urdf.joints.iter().enumerate() {
         if joint_names.insert(joint.name.as_str(), j).is_some() {
-            return Err(ctx.err(
-                joint_element(&joint.name),
-                UrdfErrorKind::Parse { message: "the joint is defined twice".into() },
-            ));
+            return Err(
+                ctx.err(joint_element(&joint.name), UrdfErrorKind::Duplicate { what: "joint" })
+            );
         }
         let find = |role: &'static str, link: &str| {
             link_index.get(link).copied().ok_or_else(|| {
@@ -184,10 +182,7 @@ pub(super) fn build(ctx: &Ctx<'_>, urdf: &urdf_rs::Robot) -> Result<Robot> {
         let uj = &urdf.joints[j];
         let element = joint_element(&uj.name);
         let origin = pose_of(&uj.origin).ok_or_else(|| {
-            ctx.err(
-                &element,
-                UrdfErrorKind::InvalidJoint { reason: "the origin is not finite".into() },
-            )
+            ctx.err(&element, UrdfErrorKind::InvalidJoint(JointProblem::NonFiniteOrigin))
         })?;
         let parent = frame_of_link[link_index[uj.parent.link.as_str()]];
         debug_assert!(parent < k);
@@ -227,9 +222,9 @@ pub(super) fn build(ctx: &Ctx<'_>, urdf: &urdf_rs::Robot) -> Result<Robot> {
             if !axis.iter().all(|c| c.is_finite()) || axis.norm() < 1e-12 {
                 return Err(ctx.err(
                     &element,
-                    UrdfErrorKind::InvalidJoint {
-                        reason: format!("the axis {:?} is not a direction", uj.axis.xyz.0),
-                    },
+                    UrdfErrorKind::InvalidJoint(JointProblem::NotADirection {
+                        axis: uj.axis.xyz.0,
+                    }),
                 ));
             }
             let axis = Unit::new_normalize(axis);
@@ -242,22 +237,15 @@ pub(super) fn build(ctx: &Ctx<'_>, urdf: &urdf_rs::Robot) -> Result<Robot> {
             if kind != JointKind::Continuous && no_limit {
                 return Err(ctx.err(
                     &element,
-                    UrdfErrorKind::InvalidJoint {
-                        reason: format!(
-                            "a {} joint needs <limit lower=.. upper=.. effort=.. velocity=..>",
-                            kind.as_str()
-                        ),
-                    },
+                    UrdfErrorKind::InvalidJoint(JointProblem::MissingLimits {
+                        kind: kind.as_str(),
+                    }),
                 ));
             }
             if lower.is_nan() || upper.is_nan() || lower > upper {
                 return Err(ctx.err(
                     &element,
-                    UrdfErrorKind::InvalidJoint {
-                        reason: format!(
-                            "the limits lower = {lower}, upper = {upper} are not an interval"
-                        ),
-                    },
+                    UrdfErrorKind::InvalidJoint(JointProblem::NotAnInterval { lower, upper }),
                 ));
             }
             let _ = write!(digest, " {:?} axis {:?} [{lower}, {upper}]", kind, axis);
