@@ -14,9 +14,11 @@
 //! when the residual is within both tolerances, when it stalls (less than 5% progress over 10
 //! iterations), or after `max_iterations`; then the next attempt starts from a random
 //! configuration drawn within the limits.
+//!
+//! Files: this one holds the solver; `trajectory.rs` the sequence of targets.
 
 use nalgebra::{Matrix6, Matrix6xX, Vector6};
-use pomnetf_geometry::check::{self, Rule, SettingError};
+use pomnetf_geometry::check::{self, SettingError};
 use pomnetf_geometry::math::{Isometry3, Real};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -25,6 +27,12 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 use crate::fk::{chain_fk_into, chain_jacobian_into};
 use crate::robot::Robot;
+
+mod trajectory;
+
+pub use trajectory::{
+    TrajectoryFailure, TrajectoryFailureKind, TrajectoryOutcome, solve_trajectory,
+};
 
 /// Settings of the IK solver.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -137,45 +145,6 @@ pub struct IkWorkspace {
     jacobian: Matrix6xX<Real>,
     q: Vec<Real>,
     dq: Vec<Real>,
-}
-
-/// The result of [`solve_trajectory`].
-#[derive(Debug, Clone, PartialEq)]
-pub enum TrajectoryOutcome {
-    /// One configuration per target.
-    Solved(Vec<Vec<Real>>),
-    /// The first target that failed, and the configurations solved before it.
-    Failed(TrajectoryFailure),
-}
-
-/// Where and why a trajectory failed.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TrajectoryFailure {
-    /// Index of the first failing target.
-    pub index: usize,
-    /// Why it failed.
-    pub kind: TrajectoryFailureKind,
-    /// The configurations of the targets before `index`.
-    pub solved: Vec<Vec<Real>>,
-}
-
-/// Why a trajectory target failed.
-#[derive(Debug, Clone, PartialEq)]
-pub enum TrajectoryFailureKind {
-    /// IK did not reach the target.
-    Unreachable {
-        /// The best residual found.
-        residual: Residual,
-    },
-    /// The only solution found moves a joint further than the continuity bound.
-    Jump {
-        /// Index of the joint in `q`.
-        joint: usize,
-        /// Its change from the previous configuration, radians or meters.
-        delta: Real,
-        /// The bound, radians or meters.
-        max: Real,
-    },
 }
 
 impl IkWorkspace {
@@ -436,61 +405,6 @@ fn solve_spd6(a: &Matrix6<Real>, e: &Vector6<Real>) -> Option<Vector6<Real>> {
         y[i] = v / l[i][i];
     }
     Some(y)
-}
-
-/// Solves a sequence of targets (`base_from_target` each): target 0 warm-starts from `seed`,
-/// each later one from the previous solution, and consecutive solutions may differ by at most
-/// `max_joint_step` (radians or meters) in every joint. Stops at the first target that fails.
-pub fn solve_trajectory(
-    robot: &Robot,
-    targets: &[Isometry3<Real>],
-    seed: &[Real],
-    cfg: &IkConfig,
-    max_joint_step: Real,
-) -> Result<TrajectoryOutcome> {
-    cfg.check().map_err(|e| e.within("ik"))?;
-    robot.check_q(seed)?;
-    for (i, t) in targets.iter().enumerate() {
-        check_target(t, &format!("targets[{i}]"))?;
-    }
-    if max_joint_step.is_nan() || max_joint_step <= 0.0 {
-        // +inf (no bound) is allowed.
-        let rule = Rule::Other("must be positive");
-        return Err(SettingError::new("max_joint_step", max_joint_step, rule).into());
-    }
-    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-    let mut ws = IkWorkspace::new(robot);
-    let mut solved: Vec<Vec<Real>> = Vec::with_capacity(targets.len());
-    let mut q = vec![0.0; robot.dof()];
-    for (index, target) in targets.iter().enumerate() {
-        let prev: &[Real] = solved.last().map_or(seed, |v| v.as_slice());
-        let report = solve_with(robot, target, prev, cfg, &mut rng, &mut ws, &mut q);
-        if !report.solved {
-            return Ok(TrajectoryOutcome::Failed(TrajectoryFailure {
-                index,
-                kind: TrajectoryFailureKind::Unreachable { residual: report.residual },
-                solved,
-            }));
-        }
-        if index > 0 {
-            let (joint, delta) = q
-                .iter()
-                .zip(prev)
-                .map(|(a, b)| a - b)
-                .enumerate()
-                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-                .expect("at least one joint");
-            if delta.abs() > max_joint_step {
-                return Ok(TrajectoryOutcome::Failed(TrajectoryFailure {
-                    index,
-                    kind: TrajectoryFailureKind::Jump { joint, delta, max: max_joint_step },
-                    solved,
-                }));
-            }
-        }
-        solved.push(q.clone());
-    }
-    Ok(TrajectoryOutcome::Solved(solved))
 }
 
 fn outcome(q: Vec<Real>, report: IkReport) -> IkOutcome {
