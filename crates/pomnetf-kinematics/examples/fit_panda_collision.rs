@@ -54,10 +54,7 @@ struct Mesh {
 
 fn main() {
     let dir = std::env::args().nth(1).map(PathBuf::from).unwrap_or_else(|| {
-        PathBuf::from(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../../shared/assets/robots/panda/meshes/collision"
-        ))
+        pomnetf_testkit::shared_root().join("assets/robots/panda/meshes/collision")
     });
     let out = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/robots/panda/meshes"));
     std::fs::create_dir_all(&out).expect("the meshes folder");
