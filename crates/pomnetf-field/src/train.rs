@@ -6,117 +6,24 @@ use std::time::Instant;
 
 use candle_core::{DType, Device, Tensor, Var};
 use candle_nn::{AdamW, Optimizer, ParamsAdamW, VarMap};
-use indicatif::{ProgressBar, ProgressStyle};
 use pomnetf_geometry::dataset::Dataset;
+use pomnetf_geometry::progress::Progress;
 use pomnetf_geometry::{PoseMetric, Scene};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use crate::checkpoint::{self, CheckpointMeta};
-use crate::config::ModelConfig;
+pub use crate::config::{TrainConfig, Variant};
 use crate::convert::{PairBatch, SpeedTargets};
-use crate::error::{Error, Result};
+use crate::error::{CheckpointErrorKind, Error, Result, TrainingErrorKind};
 use crate::loss;
 use crate::model::{FOURIER_B, PoseNormalization, TimeFieldNet};
 use crate::pointnet::ShapeInput;
 
 /// The rollback guard halves the learning rate at most down to this share of the schedule's.
 const MIN_LR_SCALE: f64 = 0.125;
-
-/// The loss a field is trained with.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Variant {
-    /// Eq. 12 plus `dirichlet_eps` times the Dirichlet energy (Eq. 14), progressive schedule.
-    PomNetf,
-    /// Eq. 12 alone (NTFields).
-    Ntfields,
-    /// Eq. 12 on the viscous speed (the Laplacian of tau, weight `viscosity`), progressive
-    /// schedule (P-NTFields).
-    PNtfields,
-}
-
-impl Variant {
-    /// Whether the progressive speed schedule applies (POM-NeTF and P-NTFields).
-    pub fn is_progressive(self) -> bool {
-        matches!(self, Variant::PomNetf | Variant::PNtfields)
-    }
-}
-
-/// Training settings, from the `[train]` table of a config; every default is documented.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct TrainConfig {
-    /// The loss. Default: pom-netf.
-    pub variant: Variant,
-    /// The architecture.
-    pub model: ModelConfig,
-    /// Optimizer steps. Default: 4000.
-    pub steps: usize,
-    /// Wall-clock budget in seconds; training stops at whichever of `steps` and this comes
-    /// first. Default: 290 (so that data, training and validation of the quick default fit in 5 minutes).
-    pub max_seconds: f64,
-    /// Pairs per step. Default: 1000.
-    pub batch_size: usize,
-    /// Initial learning rate. Default: 1e-3.
-    pub lr: f64,
-    /// Learning rate at the end of the run (cosine decay over the run's share, see
-    /// [`run_share`]). Default: 1e-4.
-    pub lr_final: f64,
-    /// AdamW weight decay. Default: 0.0.
-    pub weight_decay: f64,
-    /// Weight eps of the Dirichlet energy (pom-netf only). Default: 1e-3.
-    pub dirichlet_eps: f64,
-    /// Weight gamma of the Laplacian of tau in the viscous speed (p-ntfields only), in the
-    /// metric's units (m^2). Default: 1e-3 (P-NTFields).
-    pub viscosity: f64,
-    /// Progressive schedule: the target is `alpha S* + (1 - alpha) s_const`, alpha rising
-    /// linearly from `alpha_start` to 1 over the first `alpha_ramp` share of the run (of its
-    /// steps or its seconds, whichever is further along: [`run_share`]).
-    /// Default: 0.5 (ntfields ignores it and uses 1).
-    pub alpha_start: f64,
-    /// Share of the run over which alpha rises. Default: 0.5.
-    pub alpha_ramp: f64,
-    /// Share of the tuples held out for validation. Default: 0.05.
-    pub validation_fraction: f64,
-    /// Steps between checkpoints (and validations). Default: 500.
-    pub checkpoint_every: usize,
-    /// Rollback guard: once alpha has reached 1, the mean loss over `guard_window` steps may
-    /// grow at most by this factor over the previous window, or the previous state is restored
-    /// and the learning rate halved (down to 1/8 of the schedule's). Non-finite losses always
-    /// roll back. Default: 1.2 (P-NTFields).
-    pub rollback_factor: f64,
-    /// Steps per rollback window. Default: 100.
-    pub guard_window: usize,
-    /// Seed of batching and validation split. Default: 0.
-    pub seed: u64,
-}
-
-impl Default for TrainConfig {
-    fn default() -> TrainConfig {
-        TrainConfig {
-            variant: Variant::PomNetf,
-            model: ModelConfig::default(),
-            steps: 4000,
-            max_seconds: 290.0,
-            batch_size: 1000,
-            lr: 1e-3,
-            lr_final: 1e-4,
-            weight_decay: 0.0,
-            dirichlet_eps: 1e-3,
-            viscosity: 1e-3,
-            alpha_start: 0.5,
-            alpha_ramp: 0.5,
-            validation_fraction: 0.05,
-            checkpoint_every: 500,
-            rollback_factor: 1.2,
-            guard_window: 100,
-            seed: 0,
-        }
-    }
-}
 
 /// The training loss of `cfg.variant` on one batch, a scalar.
 pub fn variant_loss(
@@ -187,29 +94,27 @@ pub struct TrainReport {
 
 /// Trains a field on `data` (generated for `scene`) into the checkpoint folder `out_dir`.
 /// With `resume`, continues from the checkpoint there, which must have the same architecture
-/// and variant.
+/// and variant. Each step advances `progress` by one (of `cfg.steps`); every 10 steps it notes
+/// the loss.
 pub fn train(
     scene: &Scene,
     data: &Dataset,
     cfg: &TrainConfig,
     out_dir: &Path,
     resume: bool,
-    progress: bool,
+    progress: &dyn Progress,
 ) -> Result<TrainReport> {
-    check_config(cfg)?;
+    cfg.check().map_err(|e| e.within("train"))?;
     if data.is_empty() {
-        return Err(Error::Training { reason: "the dataset is empty".into() });
+        return Err(Error::Training(TrainingErrorKind::EmptyDataset));
     }
     if data.header.scene_digest != scene.digest() {
-        return Err(Error::Training {
-            reason: format!(
-                "the dataset was generated for scene `{}` ({}), not for `{}` as given ({})",
-                data.header.scene,
-                data.header.scene_digest,
-                scene.name,
-                scene.digest()
-            ),
-        });
+        return Err(Error::Training(TrainingErrorKind::OtherScene {
+            data_scene: data.header.scene.clone(),
+            data_digest: data.header.scene_digest.clone(),
+            scene: scene.name.clone(),
+            digest: scene.digest(),
+        }));
     }
     let device = Device::Cpu;
     let dtype = DType::F32;
@@ -220,9 +125,7 @@ pub fn train(
     let usable: Vec<usize> = (0..data.len()).filter(|&i| finite_tuple(data, i)).collect();
     let skipped = data.len() - usable.len();
     if usable.len() < 2 {
-        return Err(Error::Training {
-            reason: format!("no usable tuples ({skipped} skipped as non-finite)"),
-        });
+        return Err(Error::Training(TrainingErrorKind::NoUsableTuples { skipped }));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
     let mut shuffled = usable;
@@ -231,33 +134,37 @@ pub fn train(
         .clamp(1, shuffled.len() - 1);
     let (val_idx, train_idx) = shuffled.split_at(n_val);
 
-    let (net, varmap, start_step, seconds_before, mut log) = if resume
-        && out_dir.join(checkpoint::META_FILE).exists()
-    {
-        let loaded = checkpoint::load(out_dir, dtype, &device)?;
-        let meta = &loaded.meta;
-        if meta.variant != cfg.variant || meta.model != cfg.model {
-            return Err(Error::Checkpoint {
-                path: out_dir.join(checkpoint::META_FILE),
-                reason: format!(
-                    "trained as {:?} with {:?}; resuming needs the same variant and architecture ({:?}, {:?})",
-                    meta.variant, meta.model, cfg.variant, cfg.model
-                ),
-            });
-        }
-        if meta.scene_digest != scene.digest() {
-            return Err(Error::Checkpoint {
-                path: out_dir.join(checkpoint::META_FILE),
-                reason: format!("trained on scene `{}`, not on `{}`", meta.scene, scene.name),
-            });
-        }
-        let log = read_log(&out_dir.join("loss.csv"));
-        (loaded.net, loaded.varmap, meta.step, meta.train_seconds, log)
-    } else {
-        let varmap = VarMap::new();
-        let net = TimeFieldNet::new(&cfg.model, normalization, &varmap, dtype, &device)?;
-        (net, varmap, 0, 0.0, Vec::new())
-    };
+    let (net, varmap, start_step, seconds_before, mut log) =
+        if resume && out_dir.join(checkpoint::META_FILE).exists() {
+            let loaded = checkpoint::load(out_dir, dtype, &device)?;
+            let meta = &loaded.meta;
+            if meta.variant != cfg.variant || meta.model != cfg.model {
+                return Err(Error::Checkpoint {
+                    path: out_dir.join(checkpoint::META_FILE),
+                    kind: CheckpointErrorKind::OtherTraining {
+                        found_variant: meta.variant,
+                        found_model: Box::new(meta.model.clone()),
+                        variant: cfg.variant,
+                        model: Box::new(cfg.model.clone()),
+                    },
+                });
+            }
+            if meta.scene_digest != scene.digest() {
+                return Err(Error::Checkpoint {
+                    path: out_dir.join(checkpoint::META_FILE),
+                    kind: CheckpointErrorKind::OtherScene {
+                        found: meta.scene.clone(),
+                        scene: scene.name.clone(),
+                    },
+                });
+            }
+            let log = read_log(&out_dir.join("loss.csv"));
+            (loaded.net, loaded.varmap, meta.step, meta.train_seconds, log)
+        } else {
+            let varmap = VarMap::new();
+            let net = TimeFieldNet::new(&cfg.model, normalization, &varmap, dtype, &device)?;
+            (net, varmap, 0, 0.0, Vec::new())
+        };
     let params: Vec<Var> = {
         let vars = varmap.data().lock().expect("the var map's lock is not poisoned");
         let mut named: Vec<(&String, &Var)> =
@@ -273,14 +180,8 @@ pub fn train(
     let s_const = data.header.s_const;
     let floor = 0.5 * data.header.s_const * data.header.d_min / data.header.d_max;
 
-    let bar = if progress { ProgressBar::new(cfg.steps as u64) } else { ProgressBar::hidden() };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "train [{elapsed_precise}] {wide_bar} {pos}/{len} steps {msg}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar.set_position(start_step as u64);
+    progress.start("train", cfg.steps as u64);
+    progress.advance(start_step as u64);
     let started = Instant::now();
     let mut lr_scale = 1.0;
     let mut snapshot = snapshot_of(&params)?;
@@ -325,7 +226,7 @@ pub fn train(
         }
         opt.backward_step(&loss)?;
         step += 1;
-        bar.inc(1);
+        progress.advance(1);
         window_sum += value;
         window_n += 1;
         if window_n == cfg.guard_window {
@@ -346,7 +247,7 @@ pub fn train(
         let seconds = seconds_before + started.elapsed().as_secs_f64();
         if step % 10 == 0 {
             log.push(LogRow { step, seconds, loss: value, lr, alpha });
-            bar.set_message(format!(
+            progress.note(&format!(
                 "loss {value:.4}, {:.1} steps/s",
                 (step - start_step) as f64 / started.elapsed().as_secs_f64()
             ));
@@ -355,7 +256,7 @@ pub fn train(
             save_all(out_dir, &varmap, &meta_of(cfg, &net, scene, data, step, seconds), &log)?;
         }
     }
-    bar.finish_and_clear();
+    progress.finish();
     let seconds = seconds_before + started.elapsed().as_secs_f64();
     save_all(out_dir, &varmap, &meta_of(cfg, &net, scene, data, step, seconds), &log)?;
     let validation = validate(&net, &shapes, data, val_idx, &metric)?;
@@ -369,25 +270,6 @@ pub fn train(
         validation,
         log,
     })
-}
-
-fn check_config(cfg: &TrainConfig) -> Result<()> {
-    let bad = |field: &str, value: f64| Error::Training {
-        reason: format!("train.{field} = {value} is out of range"),
-    };
-    if cfg.batch_size == 0 {
-        return Err(bad("batch_size", 0.0));
-    }
-    if cfg.lr.is_nan() || cfg.lr <= 0.0 || !cfg.lr.is_finite() {
-        return Err(bad("lr", cfg.lr));
-    }
-    if !(0.0..1.0).contains(&cfg.validation_fraction) {
-        return Err(bad("validation_fraction", cfg.validation_fraction));
-    }
-    if cfg.checkpoint_every == 0 || cfg.guard_window == 0 {
-        return Err(bad("checkpoint_every / guard_window", 0.0));
-    }
-    Ok(())
 }
 
 fn finite_tuple(data: &Dataset, i: usize) -> bool {

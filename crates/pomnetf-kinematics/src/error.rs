@@ -3,6 +3,8 @@
 
 use std::path::PathBuf;
 
+use pomnetf_geometry::check::SettingError;
+
 /// Result with this crate's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
@@ -53,23 +55,82 @@ pub enum Error {
         /// The joint names in order, comma-separated.
         joints: String,
     },
-    /// A joint value, pose or setting that is not a finite number or is out of its range.
-    #[error("{what} = {value}: {reason}")]
-    InvalidValue {
-        /// What holds the value (`q[3] (panda_joint4)`, `target.x`, `resolution`).
-        what: String,
+    /// A joint value of a configuration `q` that is not finite or outside its joint's limits.
+    #[error("q[{index}] ({joint}) = {value}: {kind}")]
+    JointValue {
+        /// The index in `q`.
+        index: usize,
+        /// The joint's name.
+        joint: String,
         /// The value found.
         value: f64,
-        /// Why it is refused.
-        reason: String,
-    },
-    /// A cache file that is not one this version wrote.
-    #[error("{}: {reason}", path.display())]
-    Cache {
-        /// The cache file.
-        path: PathBuf,
         /// What is wrong with it.
-        reason: String,
+        kind: ValueErrorKind,
+    },
+    /// A value for a held (off-chain) joint that the robot lacks or that is out of its range.
+    #[error("held joint `{name}` = {value}: {kind}")]
+    HeldJoint {
+        /// The joint name given.
+        name: String,
+        /// The value given.
+        value: f64,
+        /// What is wrong.
+        kind: HeldJointErrorKind,
+    },
+    /// An IK target with a coordinate that is not finite.
+    #[error("{target}.{coordinate} = {value}: every coordinate of an IK target must be finite")]
+    Target {
+        /// Which target: `target`, or `targets[i]` of a trajectory.
+        target: String,
+        /// `x`, `y`, `z` (translation) or `qx`, `qy`, `qz`, `qw` (rotation).
+        coordinate: &'static str,
+        /// The value found.
+        value: f64,
+    },
+    /// A setting refused by a config's `check()`, named by its dotted path
+    /// (`reach.ik.max_step`).
+    #[error("{0}")]
+    Setting(#[from] SettingError),
+    /// A cache file that cannot be used as asked (missing, unreadable, of another schema or
+    /// stale), naming the file and why.
+    #[error(transparent)]
+    Cache(#[from] pomnetf_geometry::cache::CacheError),
+}
+
+/// What is wrong with a joint value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ValueErrorKind {
+    /// Not a finite number.
+    #[error("every joint value must be finite")]
+    NotFinite,
+    /// Outside the joint's limits.
+    #[error("outside the joint's limits [{lower}, {upper}]")]
+    OutsideLimits {
+        /// The lower limit, radians or meters.
+        lower: f64,
+        /// The upper limit.
+        upper: f64,
+    },
+}
+
+/// What is wrong with a held joint's value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum HeldJointErrorKind {
+    /// The robot has no held joint of that name.
+    #[error("the robot has no such joint off its chain (held joints: {held})")]
+    Unknown {
+        /// The held joints' names, comma-separated.
+        held: String,
+    },
+    /// The value is not finite or outside the joint's limits.
+    #[error("outside the joint's limits [{lower}, {upper}]")]
+    OutsideLimits {
+        /// The lower limit, radians or meters.
+        lower: f64,
+        /// The upper limit.
+        upper: f64,
     },
 }
 
@@ -141,26 +202,108 @@ pub enum UrdfErrorKind {
         /// The joint type or feature.
         kind: String,
     },
-    /// A joint's axis, origin or limits are not usable.
-    #[error("{reason}")]
-    InvalidJoint {
-        /// What is wrong.
-        reason: String,
+    /// A link or joint name used twice.
+    #[error("the {what} is defined twice")]
+    Duplicate {
+        /// `link` or `joint`.
+        what: &'static str,
     },
+    /// A joint's axis, origin or limits are not usable.
+    #[error("{0}")]
+    InvalidJoint(JointProblem),
     /// A collision geometry's dimensions are not usable.
-    #[error("collision geometry {index}: {reason}")]
+    #[error("collision geometry {index}: {problem}")]
     InvalidGeometry {
         /// Index of the `<collision>` element in its link.
         index: usize,
         /// What is wrong.
-        reason: String,
+        problem: GeometryProblem,
     },
     /// A collision mesh that cannot be found or read.
-    #[error("collision mesh `{filename}`: {reason}")]
+    #[error("collision mesh `{filename}`: {problem}")]
     Mesh {
         /// The filename as written in the URDF.
         filename: String,
-        /// What went wrong: the resolved path and the loader's message, or where it was looked for.
-        reason: String,
+        /// What went wrong.
+        problem: MeshProblem,
+    },
+}
+
+/// What is wrong with a URDF joint.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum JointProblem {
+    /// The `<origin>` has a coordinate that is not finite.
+    #[error("the origin is not finite")]
+    NonFiniteOrigin,
+    /// The `<axis>` is zero or not finite.
+    #[error("the axis {axis:?} is not a direction")]
+    NotADirection {
+        /// The axis as written.
+        axis: [f64; 3],
+    },
+    /// A revolute or prismatic joint without `<limit>`.
+    #[error("a {kind} joint needs <limit lower=.. upper=.. effort=.. velocity=..>")]
+    MissingLimits {
+        /// The joint's kind (`revolute`, `prismatic`).
+        kind: &'static str,
+    },
+    /// `lower > upper`, or a limit that is not a number.
+    #[error("the limits lower = {lower}, upper = {upper} are not an interval")]
+    NotAnInterval {
+        /// The lower limit.
+        lower: f64,
+        /// The upper limit.
+        upper: f64,
+    },
+}
+
+/// What is wrong with a URDF `<collision>` geometry.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GeometryProblem {
+    /// The `<origin>` has a coordinate that is not finite.
+    #[error("the origin is not finite")]
+    NonFiniteOrigin,
+    /// A dimension that must be positive is not.
+    #[error("{field} = {value}: must be positive")]
+    NotPositive {
+        /// The dimension (`radius`, `length`, `size[0]`, ...).
+        field: &'static str,
+        /// The value found.
+        value: f64,
+    },
+    /// A dimension that must be at least 0 is not.
+    #[error("{field} = {value}: must be at least 0")]
+    Negative {
+        /// The dimension (`length` of a capsule).
+        field: &'static str,
+        /// The value found.
+        value: f64,
+    },
+    /// A mesh scale with a zero or non-finite factor.
+    #[error("mesh scale {scale:?}: must be finite and non-zero")]
+    BadScale {
+        /// The scale as written.
+        scale: [f64; 3],
+    },
+}
+
+/// Why a collision mesh gives no shape.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MeshProblem {
+    /// No file was found for the filename: where it was looked for
+    /// ([`resolve_mesh`](crate::urdf::resolve_mesh)'s answer).
+    #[error("{0}")]
+    NotFound(String),
+    /// The file was found but does not read as a mesh: the loader's message.
+    #[error("{0}")]
+    Unreadable(String),
+    /// The mesh is flat or degenerate.
+    #[error("{}: the mesh is flat or degenerate, so it has no convex hull", path.display())]
+    Flat {
+        /// The mesh file.
+        path: PathBuf,
     },
 }

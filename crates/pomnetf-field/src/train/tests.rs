@@ -1,8 +1,10 @@
 use super::*;
+use crate::config::ModelConfig;
 use crate::convert::PairBatch;
 use pomnetf_geometry::dataset::{DatasetConfig, generate};
 use pomnetf_geometry::math::{Isometry3, Point3};
 use pomnetf_geometry::parry::bounding_volume::Aabb;
+use pomnetf_geometry::progress::Silent;
 use pomnetf_geometry::sample::PairSamplerConfig;
 use pomnetf_geometry::{AlwaysReachable, Object, SpeedConstants};
 
@@ -49,7 +51,7 @@ fn empty_scene_time_is_the_distance() {
     let data = dataset(&scene, 4000);
     let dir = tempfile::tempdir().unwrap();
     let cfg = small_train(600);
-    let report = train(&scene, &data, &cfg, dir.path(), false, false).unwrap();
+    let report = train(&scene, &data, &cfg, dir.path(), false, &Silent).unwrap();
     eprintln!(
         "empty scene: {} steps in {:.1} s, validation {:?}",
         report.steps, report.seconds, report.validation
@@ -194,7 +196,7 @@ fn sphere_around_a_box_matches_a_grid_solution() {
     );
     let dir = tempfile::tempdir().unwrap();
     let train_cfg = TrainConfig { batch_size: 500, ..small_train(2000) };
-    let report = train(&scene, &data, &train_cfg, dir.path(), false, false).unwrap();
+    let report = train(&scene, &data, &train_cfg, dir.path(), false, &Silent).unwrap();
     eprintln!(
         "wall: {} steps in {:.1} s, validation {:?}",
         report.steps, report.seconds, report.validation
@@ -289,32 +291,32 @@ fn bad_inputs_are_clear_errors() {
     empty.goals.clear();
     empty.at_start.clear();
     empty.at_goal.clear();
-    let err = train(&scene, &empty, &cfg, dir.path(), false, false).unwrap_err().to_string();
+    let err = train(&scene, &empty, &cfg, dir.path(), false, &Silent).unwrap_err().to_string();
     assert!(err.contains("empty"), "{err}");
 
     // A dataset of another scene.
     let other = Scene::builtin("tabletop").unwrap();
-    let err = train(&other, &data, &cfg, dir.path(), false, false).unwrap_err().to_string();
+    let err = train(&other, &data, &cfg, dir.path(), false, &Silent).unwrap_err().to_string();
     assert!(err.contains("generated for scene `empty`") && err.contains("tabletop"), "{err}");
 
     // NaN in the data: skipped and counted.
     data.starts[3].roll = f64::NAN;
     data.at_goal[5].speed = f64::NAN;
-    let report = train(&scene, &data, &cfg, dir.path(), false, false).unwrap();
+    let report = train(&scene, &data, &cfg, dir.path(), false, &Silent).unwrap();
     assert_eq!(report.skipped_tuples, 2);
     assert_eq!(report.steps, 20);
 
     // Resume continues the step count; another architecture is refused.
     let more = TrainConfig { steps: 30, ..cfg.clone() };
-    assert_eq!(train(&scene, &data, &more, dir.path(), true, false).unwrap().steps, 30);
+    assert_eq!(train(&scene, &data, &more, dir.path(), true, &Silent).unwrap().steps, 30);
     let wider = TrainConfig {
         model: ModelConfig { generator_width: 48, ..cfg.model.clone() },
         ..more.clone()
     };
-    let err = train(&scene, &data, &wider, dir.path(), true, false).unwrap_err().to_string();
+    let err = train(&scene, &data, &wider, dir.path(), true, &Silent).unwrap_err().to_string();
     assert!(err.contains("field.toml") && err.contains("same variant and architecture"), "{err}");
     let viscous = TrainConfig { variant: Variant::PNtfields, ..more.clone() };
-    let err = train(&scene, &data, &viscous, dir.path(), true, false).unwrap_err().to_string();
+    let err = train(&scene, &data, &viscous, dir.path(), true, &Silent).unwrap_err().to_string();
     assert!(err.contains("PNtfields") && err.contains("same variant"), "{err}");
 
     // A checkpoint of another architecture, loaded directly.
@@ -364,7 +366,7 @@ fn a_step_budget_gives_the_same_weights_twice() {
     let data = dataset(&scene, 600);
     let cfg = TrainConfig { max_seconds: f64::INFINITY, checkpoint_every: 20, ..small_train(40) };
     let weights = |dir: &std::path::Path| {
-        let report = train(&scene, &data, &cfg, dir, false, false).unwrap();
+        let report = train(&scene, &data, &cfg, dir, false, &Silent).unwrap();
         assert_eq!(report.steps, 40);
         std::fs::read(dir.join(checkpoint::WEIGHTS_FILE)).unwrap()
     };
@@ -401,11 +403,43 @@ fn the_default_model_trains_to_the_same_weights_every_time() {
     };
     let weights = || {
         let dir = tempfile::tempdir().unwrap();
-        train(&scene, &data, &cfg, dir.path(), false, false).unwrap();
+        train(&scene, &data, &cfg, dir.path(), false, &Silent).unwrap();
         std::fs::read(dir.path().join(checkpoint::WEIGHTS_FILE)).unwrap()
     };
     let first = weights();
     for _ in 0..2 {
         assert!(weights() == first, "the default model trained to other weights");
+    }
+}
+
+/// Settings are refused by their dotted path, built by the configs that hold them.
+#[test]
+fn bad_settings_are_named_by_their_path() {
+    let scene = empty_scene();
+    let data = dataset(&scene, 50);
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            TrainConfig { batch_size: 0, ..small_train(10) },
+            "train.batch_size = 0: must be at least 1",
+        ),
+        (TrainConfig { lr: f64::NAN, ..small_train(10) }, "train.lr = NaN"),
+        (
+            TrainConfig { validation_fraction: 1.0, ..small_train(10) },
+            "train.validation_fraction = 1: must lie in [0, 1)",
+        ),
+        (TrainConfig { guard_window: 0, ..small_train(10) }, "train.guard_window = 0"),
+        (
+            TrainConfig {
+                model: ModelConfig { shape_dim: 0, ..ModelConfig::default() },
+                ..small_train(10)
+            },
+            "train.model.shape_dim = 0: must be at least 1",
+        ),
+    ];
+    for (cfg, want) in cases {
+        let err = train(&scene, &data, &cfg, dir.path(), false, &Silent).unwrap_err();
+        assert!(matches!(err, Error::Setting(_)), "{err:?}");
+        assert!(err.to_string().starts_with(want), "{err}");
     }
 }

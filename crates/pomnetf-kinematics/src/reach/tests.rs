@@ -1,4 +1,6 @@
 use super::*;
+use parry3d_f64::shape::SharedShape;
+use pomnetf_geometry::math::Isometry3;
 
 #[test]
 fn approach_rotations_are_frames_along_the_directions() {
@@ -80,13 +82,12 @@ fn write_and_read_round_trip() {
     assert!(err.contains("11 values for a [3, 2, 2] grid"), "{err}");
 }
 
-/// The 2 cm maps of the built-in scenes (POMNETF_SLOW_TESTS=1): most of each workspace is
-/// reachable, nearly all of it away from obstacles. Prints the shares and build times.
+/// The 2 cm maps of the built-in scenes (`cargo test -p pomnetf-kinematics -- --ignored`):
+/// most of each workspace is reachable, nearly all of it away from obstacles. Prints the shares
+/// and build times.
 #[test]
+#[ignore = "slow: the 2 cm maps of every built-in scene"]
 fn slow_builtin_scenes_are_mostly_reachable() {
-    if std::env::var("POMNETF_SLOW_TESTS").as_deref() != Ok("1") {
-        return;
-    }
     let robot = Robot::panda();
     // A ball of 5 cm radius: nodes where it is free are 5 cm from every obstacle.
     let ball = pomnetf_geometry::Object::from_parts(
@@ -98,7 +99,13 @@ fn slow_builtin_scenes_are_mostly_reachable() {
     .unwrap();
     for name in pomnetf_geometry::scene::BUILTIN_SCENES {
         let scene = Scene::builtin(name).unwrap();
-        let map = ReachMap::build(&robot, &scene, &ReachConfig::default(), false).unwrap();
+        let map = ReachMap::build(
+            &robot,
+            &scene,
+            &ReachConfig::default(),
+            &pomnetf_geometry::progress::Silent,
+        )
+        .unwrap();
         let [nx, ny, nz] = map.dims();
         let (mut clear, mut clear_reachable) = (0, 0);
         for k in 0..nz {
