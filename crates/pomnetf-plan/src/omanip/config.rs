@@ -5,7 +5,7 @@ use pomnetf_kinematics::{IkConfig, PathCheckConfig};
 use serde::Deserialize;
 
 use crate::transit::TransitConfig;
-use crate::validate::{ValidationConfig, check_path_check};
+use crate::validate::ValidationConfig;
 use pomnetf_geometry::check::{self, SettingError};
 
 /// Settings of [`omanip`]; every default is documented.
@@ -170,7 +170,8 @@ impl OManipConfig {
             check::positive(field, value)?;
         }
         self.transit.check().map_err(|e| e.within("transit"))?;
-        check_path_check(&self.path_check).map_err(|e| e.within("path_check"))?;
+        self.path_check.check().map_err(|e| e.within("path_check"))?;
+        self.ik.check().map_err(|e| e.within("ik"))?;
         self.object_check.check().map_err(|e| e.within("object_check"))?;
         check::non_negative("carry_max_translation", self.carry_max_translation)?;
         check::non_negative("lift_height", self.lift_height)?;

@@ -20,7 +20,7 @@
 //!
 //! The checks are independent of how a path was found: a plan is successful only if it passes.
 
-use pomnetf_geometry::check::{self, SettingError};
+use pomnetf_geometry::check::SettingError;
 use pomnetf_geometry::math::Isometry3;
 use pomnetf_geometry::{Pose, PoseMetric, Real};
 use pomnetf_kinematics::{Attached, PathCheck, PathCheckConfig, check_joint_path};
@@ -67,7 +67,7 @@ impl PlanValidationConfig {
     /// Refuses settings the validator cannot work with.
     pub fn check(&self) -> Result<(), SettingError> {
         self.object.check().map_err(|e| e.within("object"))?;
-        check_path_check(&self.arm).map_err(|e| e.within("arm"))
+        self.arm.check().map_err(|e| e.within("arm"))
     }
 }
 
@@ -228,12 +228,6 @@ pub fn check_segment(
         }
     }
     Ok((max_translation, max_rotation))
-}
-
-/// The joint path check's settings OManip and the validator need positive.
-pub(crate) fn check_path_check(cfg: &PathCheckConfig) -> Result<(), SettingError> {
-    check::positive("resolution", cfg.resolution)?;
-    check::positive("max_joint_step", cfg.max_joint_step)
 }
 
 #[cfg(test)]
