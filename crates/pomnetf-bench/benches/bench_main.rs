@@ -23,7 +23,8 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 /// The bench field's checkpoint folder ([`bench_field`]).
 fn field_dir(scene: &Scene, objects: &[Object]) -> PathBuf {
-    bench_field(scene, objects).expect("the bench field trains")
+    bench_field(scene, objects, &pomnetf_bench::progress::Bars::new())
+        .expect("the bench field trains")
 }
 
 /// One object path by the flow of Eq. 13 on a trained tabletop field, over 32 seeded queries.

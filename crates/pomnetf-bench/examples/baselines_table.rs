@@ -9,8 +9,9 @@
 
 use std::time::Instant;
 
-use pomnetf_baselines::{Jist, JistConfig, RrtConnect, RrtConnectConfig};
+use pomnetf_bench::Method;
 use pomnetf_bench::cases::random_queries_where;
+use pomnetf_bench::planners::{PlannerSettings, planner};
 use pomnetf_geometry::{AlwaysReachable, Object, Real, Scene};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
@@ -24,9 +25,10 @@ fn main() -> anyhow::Result<()> {
     let objects = vec![Object::builtin("004_sugar_box")?];
     let grasps = sample_grasps_seeded(&objects[0], &Gripper::panda(), &GraspConfig::default(), 0);
     let robot = Robot::panda();
+    let defaults = PlannerSettings::default();
     let planners: Vec<Box<dyn Planner>> = vec![
-        Box::new(RrtConnect::new(RrtConnectConfig::default())?),
-        Box::new(Jist::new(JistConfig::default())?),
+        planner(Method::RrtConnect, None, &defaults)?,
+        planner(Method::Jist, None, &defaults)?,
     ];
     println!("{n} queries per scene, time limit {time_s} s, object {}", objects[0].name);
     println!(

@@ -9,8 +9,8 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
+use pomnetf_bench::case_file::CaseFile;
 use pomnetf_bench::check_plans::check_dir;
-use pomnetf_bench::reproduce::CaseFile;
 use pomnetf_geometry::{Object, Scene};
 
 fn main() -> anyhow::Result<()> {

@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use pomnetf_bench::reproduce::CaseFile;
+use pomnetf_bench::case_file::CaseFile;
 use pomnetf_geometry::{Object, Scene};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};

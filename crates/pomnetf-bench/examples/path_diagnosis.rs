@@ -14,9 +14,13 @@ use std::path::PathBuf;
 
 use pomnetf_baselines::rrt_connect::{object_path as rrt_path, shortcut};
 use pomnetf_baselines::{ObjectSpace, RrtConnectConfig};
-use pomnetf_bench::profile::{Method, Profile};
-use pomnetf_bench::replay::{method_field, object_rests, table_grasps};
-use pomnetf_bench::reproduce::{CaseFile, CaseRecord, results_path};
+use pomnetf_bench::Method;
+use pomnetf_bench::case_file::CaseFile;
+use pomnetf_bench::case_setup::object_rests;
+use pomnetf_bench::planners::method_field;
+use pomnetf_bench::profile::Profile;
+use pomnetf_bench::records::CaseRecord;
+use pomnetf_bench::run_dir::{results_path, table_grasps};
 use pomnetf_geometry::{Object, Pose, Real, Scene};
 use pomnetf_kinematics::reach::{ReachConfig, ReachMap};
 use pomnetf_kinematics::{IkConfig, Robot};

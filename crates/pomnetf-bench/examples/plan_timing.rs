@@ -11,13 +11,16 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use pomnetf_bench::Method;
 use pomnetf_bench::cases::random_queries;
 use pomnetf_bench::fixture::bench_field;
+use pomnetf_bench::planners::{PlannerSettings, planner};
+use pomnetf_bench::progress::Bars;
 use pomnetf_field::eval::FieldEvaluator;
 use pomnetf_geometry::{AlwaysReachable, Object, Scene};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
-use pomnetf_plan::{FieldPlanner, FieldPlannerConfig, PlanOutcome, Planner, Problem};
+use pomnetf_plan::{PlanOutcome, Problem};
 
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
@@ -30,7 +33,7 @@ fn main() -> anyhow::Result<()> {
     let objects = vec![Object::builtin("004_sugar_box")?, Object::builtin("025_mug")?];
     let dir = match args.next() {
         Some(d) => PathBuf::from(d),
-        None => bench_field(&scene, &objects)?,
+        None => bench_field(&scene, &objects, &Bars::new())?,
     };
     let evaluator = FieldEvaluator::load(&dir)?;
     let robot = Robot::panda();
@@ -42,7 +45,7 @@ fn main() -> anyhow::Result<()> {
         objects.iter().map(|o| evaluator.bind(o.cloud())).collect::<Result<_, _>>()?;
     let mut planners = Vec::with_capacity(fields.len());
     for f in &fields {
-        planners.push(FieldPlanner::new("pom-netf", f, FieldPlannerConfig::default())?);
+        planners.push(planner(Method::PomNetf, Some(f), &PlannerSettings::default())?);
     }
     let only: Option<Vec<usize>> = std::env::var("PLAN_TIMING_QUERIES")
         .ok()

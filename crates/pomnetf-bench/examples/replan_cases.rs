@@ -13,33 +13,34 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use pomnetf_bench::profile::Method;
-use pomnetf_bench::reproduce::CaseFile;
+use pomnetf_bench::Method;
+use pomnetf_bench::case_file::CaseFile;
+use pomnetf_bench::planners::{PlannerSettings, planner};
 use pomnetf_field::eval::FieldEvaluator;
 use pomnetf_geometry::placement::{RestConfig, Rests};
 use pomnetf_geometry::{Object, Scene};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
 use pomnetf_kinematics::reach::{ReachConfig, ReachMap};
-use pomnetf_plan::{FieldPlanner, FieldPlannerConfig, Limits, Planner, Problem};
+use pomnetf_plan::{Limits, Planner, Problem};
 
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
-fn is_baseline(method: &str) -> bool {
-    Method::parse(method).is_some_and(|m| m.variant().is_none())
-}
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     anyhow::ensure!(args.len() >= 3, "usage: replan_cases <run dir> <scene> <method> [config]");
     let dir = PathBuf::from(&args[0]);
     let scene = Scene::resolve(&args[1])?;
-    let method = &args[2];
-    let cfg: FieldPlannerConfig = match args.get(3).filter(|_| !is_baseline(&args[2])) {
-        Some(p) => toml::from_str(&std::fs::read_to_string(p).with_context(|| p.clone())?)
-            .with_context(|| format!("{p}: not a planner config"))?,
-        None => FieldPlannerConfig::default(),
+    let method = Method::parse(&args[2])
+        .with_context(|| format!("{}: not a method ({})", args[2], Method::names(&Method::ALL)))?;
+    // A field method plans with the planner config given; a sampling baseline with its own
+    // config TOML when given, else with its default settings and the profiles' seed (1), as
+    // the table does.
+    let config = args.get(3).map(Path::new);
+    let settings = match (method.variant(), config) {
+        (None, None) => PlannerSettings::seeded(1),
+        _ => PlannerSettings { config, seed: None },
     };
     let cases_path = dir.join("cases").join(format!("{}.json", scene.name));
     let cases: CaseFile = serde_json::from_slice(
@@ -59,38 +60,18 @@ fn main() -> anyhow::Result<()> {
         .iter()
         .map(|o| sample_grasps_seeded(o, &Gripper::panda(), &GraspConfig::default(), 0))
         .collect();
-    // A sampling baseline plans with its default settings and the profiles' seed (1), as the
-    // table does; a field method with the planner config given.
-    let baseline = Method::parse(method).filter(|m| m.variant().is_none());
     let field_dir: PathBuf = dir.join("fields").join(format!("{}-{method}", scene.name));
-    let evaluator = match baseline {
-        Some(_) => None,
-        None => Some(FieldEvaluator::load(Path::new(&field_dir))?),
+    let evaluator = match method.variant() {
+        None => None,
+        Some(_) => Some(FieldEvaluator::load(Path::new(&field_dir))?),
     };
     let fields = match &evaluator {
         Some(e) => objects.iter().map(|o| e.bind(o.cloud())).collect::<Result<Vec<_>, _>>()?,
         None => Vec::new(),
     };
     let mut planners: Vec<Box<dyn Planner + '_>> = Vec::with_capacity(objects.len());
-    for field in fields.iter().map(Some).chain(std::iter::repeat(None)).take(objects.len()) {
-        planners.push(match baseline {
-            // A baseline's own config TOML instead of the defaults, when given.
-            Some(Method::RrtConnect) if args.len() > 3 => {
-                let c: pomnetf_baselines::RrtConnectConfig =
-                    toml::from_str(&std::fs::read_to_string(&args[3])?)?;
-                Box::new(pomnetf_baselines::RrtConnect::new(c)?)
-            }
-            Some(Method::Jist) if args.len() > 3 => {
-                let c: pomnetf_baselines::JistConfig =
-                    toml::from_str(&std::fs::read_to_string(&args[3])?)?;
-                Box::new(pomnetf_baselines::Jist::new(c)?)
-            }
-            Some(m) => pomnetf_bench::baselines::planner(m, 1)?,
-            None => {
-                let field = field.expect("a field method has one field per object");
-                Box::new(FieldPlanner::new(method, field, cfg.clone())?)
-            }
-        });
+    for k in 0..objects.len() {
+        planners.push(planner(method, fields.get(k), &settings)?);
     }
     let only: Option<Vec<usize>> = std::env::var("REPLAN_CASES")
         .ok()

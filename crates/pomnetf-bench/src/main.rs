@@ -6,7 +6,9 @@ use std::process::ExitCode;
 
 use anyhow::bail;
 use clap::Parser;
-use pomnetf_bench::profile::{Method, Profile};
+use pomnetf_bench::Method;
+use pomnetf_bench::profile::Profile;
+use pomnetf_bench::progress::Bars;
 use pomnetf_bench::reproduce::{RunOptions, run};
 
 /// mimalloc, as the `pomnetf` program: candle allocates fresh buffers per op.
@@ -86,10 +88,7 @@ fn run_cli(cli: &Cli) -> anyhow::Result<PathBuf> {
             let mut res = Vec::with_capacity(names.len());
             for name in names {
                 let Some(m) = Method::parse(name.trim()) else {
-                    bail!(
-                        "--methods {name}: not a method (pom-netf, p-ntfields, ntfields, \
-                         rrt-connect, jist)"
-                    );
+                    bail!("--methods {name}: not a method ({})", Method::names(&Method::ALL));
                 };
                 res.push(m);
             }
@@ -108,8 +107,7 @@ fn run_cli(cli: &Cli) -> anyhow::Result<PathBuf> {
         objects_dir: cli.objects_dir.clone(),
         train_only: cli.train_only,
         check_plans: cli.check_plans,
-        progress: true,
     };
-    run(&opts)?;
+    run(&opts, &Bars::new())?;
     Ok(out.join(if cli.train_only { "training.json" } else { "results.json" }))
 }

@@ -15,53 +15,7 @@ use pomnetf_geometry::sample::PairSamplerConfig;
 use pomnetf_geometry::{CollisionModel, Object, Split};
 use serde::{Deserialize, Serialize};
 
-/// A method of Table I (its rows).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Method {
-    /// POM-NeTF (ours): Eq. 12 plus the Dirichlet energy.
-    PomNetf,
-    /// P-NTFields: the viscosity (Laplacian) term.
-    PNtfields,
-    /// NTFields: Eq. 12 alone.
-    Ntfields,
-    /// RRT-Connect over object poses, then OManip.
-    RrtConnect,
-    /// The JIST-like planner.
-    Jist,
-}
-
-impl Method {
-    /// Every method, in Table I's row order.
-    pub const ALL: [Method; 5] =
-        [Method::PomNetf, Method::PNtfields, Method::Ntfields, Method::RrtConnect, Method::Jist];
-
-    /// The kebab-case name (`pom-netf`, ..., `jist`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::PomNetf => "pom-netf",
-            Method::PNtfields => "p-ntfields",
-            Method::Ntfields => "ntfields",
-            Method::RrtConnect => "rrt-connect",
-            Method::Jist => "jist",
-        }
-    }
-
-    /// The method of a name, if any.
-    pub fn parse(name: &str) -> Option<Method> {
-        Method::ALL.into_iter().find(|m| m.name() == name)
-    }
-
-    /// The field variant of a field method; `None` for the sampling-based ones.
-    pub fn variant(self) -> Option<Variant> {
-        match self {
-            Method::PomNetf => Some(Variant::PomNetf),
-            Method::PNtfields => Some(Variant::PNtfields),
-            Method::Ntfields => Some(Variant::Ntfields),
-            Method::RrtConnect | Method::Jist => None,
-        }
-    }
-}
+use crate::method::Method;
 
 /// The dataset of each field.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,41 +1,31 @@
 //! One benchmark case replayed exactly as the table planned it (`pomnetf plan --case`).
 //!
-//! The per-case setup of the table lives here, and [`crate::reproduce`] plans every case with
-//! it, so a replay cannot drift from the table:
-//! - [`case_problem`]: the problem of a case (the object's grasps best first, start and goal,
-//!   the scene's reachability map, the object's stable rests, the profile's limits);
-//! - [`method_field`] and [`method_planner`]: the planner of a method for an object (the field
-//!   planner on the run's checkpoint for a field method, the seeded sampling planner
-//!   otherwise);
-//! - [`table_reach`] and [`table_grasps`]: the run's reachability map and grasps, built or
-//!   sampled when missing; [`stored_reach`] and [`stored_grasps`] read them only.
-//!
 //! [`replay`] reads what a run of `cargo xtask reproduce-table1` left in its folder (the cases
 //! file, the reachability map, the grasps, the field checkpoint), never recomputing any of it,
-//! plans one case and sets the outcome beside the run's record of that case and its stored
-//! plan. A case the table solved finished long before its deadline, so its replay gives the
-//! same plan; a case cut by the deadline may end otherwise.
+//! plans one case with the table's per-case setup ([`crate::case_setup`]) and planner
+//! ([`crate::planners`]), and sets the outcome beside the run's record of that case and its
+//! stored plan. A case the table solved finished long before its deadline, so its replay gives
+//! the same plan; a case cut by the deadline may end otherwise.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, anyhow, bail};
-use pomnetf_field::eval::{FieldEvaluator, ObjectField};
 use pomnetf_geometry::math::Real;
-use pomnetf_geometry::placement::{RestConfig, Rests};
 use pomnetf_geometry::{AlwaysReachable, Object, Reachability, Scene};
 use pomnetf_kinematics::Robot;
-use pomnetf_kinematics::grasp::{self, Grasp, GraspConfig, Gripper};
-use pomnetf_kinematics::reach::{ReachConfig, ReachMap};
-use pomnetf_plan::{FieldPlanner, FieldPlannerConfig, Limits, Plan, PlanOutcome, Planner, Problem};
+use pomnetf_plan::{Plan, PlanOutcome};
 use serde_json::Value;
 
+use crate::case_file::{CaseFile, case_header};
+use crate::case_setup::{CaseSetup, case_problem, object_rests};
 use crate::cases::Query;
 use crate::fixture::stale_field;
-use crate::profile::{Method, Profile, resolve_objects};
-use crate::reproduce::{
-    CaseFile, CaseRecord, StoredResult, case_header, field_dir, plan_path, record, result_key,
-    results_path,
-};
+use crate::method::Method;
+use crate::planners::{PlannerSettings, method_field, planner};
+use crate::profile::{Profile, resolve_objects};
+use crate::records::{CaseRecord, record};
+use crate::run_dir::{field_dir, plan_path, results_path, stored_grasps, stored_reach};
+use crate::stored::{StoredResult, stored_result};
 
 /// How far the Lengths (object translations) of a replay and of the table may differ, m.
 pub const LENGTH_TOLERANCE_M: Real = 1e-9;
@@ -147,7 +137,7 @@ pub fn replay(opts: &ReplayOptions) -> anyhow::Result<Replay> {
             "--method {}: the profile `{}` does not run it (its methods: {})",
             m.name(),
             profile.name,
-            method_names(&profile.methods)
+            Method::names(&profile.methods)
         ),
         Some(m) => m,
         None => *profile.methods.first().context("the profile names no method")?,
@@ -220,10 +210,10 @@ pub fn replay(opts: &ReplayOptions) -> anyhow::Result<Replay> {
     let evaluator = method_field(&opts.run_dir, &scene, method)?;
     let object = objects[query.object];
     let field = evaluator.as_ref().map(|e| e.bind(object.cloud())).transpose()?;
-    let planner = method_planner(method, field.as_ref(), profile)?;
-    let outcome = planner.plan(&problem)?;
+    let settings = PlannerSettings::seeded(profile.cases.seed);
+    let outcome = planner(method, field.as_ref(), &settings)?.plan(&problem)?;
     let record = record(opts.case, object, cases.objects[query.object].seen, &outcome);
-    let key = to_value(&result_key(profile, &opts.run_dir, &scene, &cases, method)?);
+    let key = to_value(&stored_result(profile, &opts.run_dir, &scene, &cases, method)?.stamp.key);
     let results = results_path(&opts.run_dir, &scene, method);
     let (stored, differing_inputs) = match read_json::<StoredResult>(&results, "a results file") {
         Err(e) => (Stored::Missing { reason: format!("{e:#}") }, Vec::new()),
@@ -251,140 +241,6 @@ pub fn replay(opts: &ReplayOptions) -> anyhow::Result<Replay> {
     Ok(Replay { scene: scene.name.clone(), method, query, outcome, record, stored, stored_plan })
 }
 
-/// What every case of a scene is planned with, as the table holds it.
-#[derive(Debug, Clone, Copy)]
-pub struct CaseSetup<'a> {
-    /// The scene.
-    pub scene: &'a Scene,
-    /// The robot (the Panda).
-    pub robot: &'a Robot,
-    /// The scene's reachability map.
-    pub reach: &'a ReachMap,
-    /// The objects of the cases file, in its order (seen, then unseen).
-    pub objects: &'a [&'a Object],
-    /// Their grasps, best first ([`table_grasps`]).
-    pub grasps: &'a [Vec<Grasp>],
-    /// Their stable rests ([`object_rests`]).
-    pub rests: &'a [Option<Rests>],
-    /// The profile (its planning limits).
-    pub profile: &'a Profile,
-}
-
-/// The problem of one case as the table plans it: the case's object with its grasps, start
-/// and goal, the scene's reachability map, the profile's limits and the object's stable rests
-/// when it has them. An error when the case names no object of `setup`.
-pub fn case_problem<'a>(setup: &CaseSetup<'a>, query: &Query) -> anyhow::Result<Problem<'a>> {
-    let k = query.object;
-    let (Some(object), Some(grasps), Some(rests)) =
-        (setup.objects.get(k), setup.grasps.get(k), setup.rests.get(k))
-    else {
-        bail!("object {k}: the case names none of the {} objects", setup.objects.len());
-    };
-    let limits = Limits { time_s: setup.profile.planning.time_limit_s };
-    let mut problem =
-        Problem::new(setup.scene, object, setup.robot, grasps, query.start, query.goal)?
-            .with_reachability(setup.reach)
-            .with_limits(limits)?;
-    if let Some(r) = rests {
-        problem = problem.with_rests(r);
-    }
-    Ok(problem)
-}
-
-/// The stable rests of each object (`None` for an object without any: its problems have no
-/// rests, and its planners compute none).
-pub fn object_rests(objects: &[&Object]) -> Vec<Option<Rests>> {
-    objects.iter().map(|o| Rests::new(o, &RestConfig::default()).ok()).collect()
-}
-
-/// The field a method plans with: the checkpoint in the run's `fields/<scene>-<method>/` for
-/// a field method, `None` for a sampling-based one.
-pub fn method_field(
-    run_dir: &Path,
-    scene: &Scene,
-    method: Method,
-) -> anyhow::Result<Option<FieldEvaluator>> {
-    if method.variant().is_none() {
-        return Ok(None);
-    }
-    let dir = field_dir(run_dir, scene, method);
-    let evaluator = FieldEvaluator::load(&dir)
-        .with_context(|| format!("the {} field of {}", method.name(), scene.name))?;
-    Ok(Some(evaluator))
-}
-
-/// The planner of `method` for one object, as the table plans its cases: the field planner
-/// with its default settings on `field` (the method's field, [`method_field`], bound to the
-/// object) for a field method; the sampling planner seeded with the profile's case seed
-/// ([`crate::baselines::planner`]) otherwise.
-pub fn method_planner<'f>(
-    method: Method,
-    field: Option<&'f ObjectField<'f>>,
-    profile: &Profile,
-) -> anyhow::Result<Box<dyn Planner + 'f>> {
-    Ok(match (method.variant(), field) {
-        (Some(_), Some(field)) => {
-            Box::new(FieldPlanner::new(method.name(), field, FieldPlannerConfig::default())?)
-        }
-        (None, None) => crate::baselines::planner(method, profile.cases.seed)?,
-        (Some(_), None) => bail!("{} is a field method: it needs its field", method.name()),
-        (None, Some(_)) => bail!("{} plans without a field", method.name()),
-    })
-}
-
-/// The run's reachability map of `scene`, built and cached in `<run>/cache/reach` when missing
-/// or stale.
-pub fn table_reach(
-    robot: &Robot,
-    scene: &Scene,
-    run_dir: &Path,
-    progress: bool,
-) -> anyhow::Result<ReachMap> {
-    let cfg = ReachConfig::default();
-    let (map, _) = ReachMap::load_or_build(robot, scene, &cfg, &reach_dir(run_dir), progress)?;
-    Ok(map)
-}
-
-/// The run's reachability map of `scene` from its cache, never built: an error naming the
-/// file when it is missing or stale.
-pub fn stored_reach(robot: &Robot, scene: &Scene, run_dir: &Path) -> anyhow::Result<ReachMap> {
-    // The error's message holds its source (the file and why), so it is not chained again.
-    ReachMap::load_cached(robot, scene, &ReachConfig::default(), &reach_dir(run_dir))
-        .map_err(|e| anyhow!("the reachability map of {}: {e}", scene.name))
-}
-
-/// The seed of the table's grasp sampler (the Panda's hand, the default sampler settings).
-const GRASP_SEED: u64 = 0;
-
-/// The grasps of `object` the table plans with (best first): the run's cache in
-/// `<run>/cache/grasps`, sampled and cached when missing or stale, and always as the file
-/// holds them.
-pub fn table_grasps(run_dir: &Path, object: &Object) -> anyhow::Result<Vec<Grasp>> {
-    let cfg = GraspConfig::default();
-    let dir = grasps_dir(run_dir);
-    grasp::cached_grasps(&dir, object, &Gripper::panda(), &cfg, GRASP_SEED)
-        .with_context(|| format!("grasps of `{}`", object.name))?;
-    // Read back even when just sampled: reading renormalizes the quaternions, so a fifth of
-    // the grasps differ from the sampler's in their last bits, and a run that sampled them
-    // would plan otherwise than every later run and every replay.
-    stored_grasps(run_dir, object)
-}
-
-/// The grasps of `object` from the run's cache, never sampled: an error naming the file when
-/// it is missing or stale.
-pub fn stored_grasps(run_dir: &Path, object: &Object) -> anyhow::Result<Vec<Grasp>> {
-    let cfg = GraspConfig::default();
-    let dir = grasps_dir(run_dir);
-    let stored = grasp::stored_grasps(&dir, object, &Gripper::panda(), &cfg, GRASP_SEED)
-        .map_err(|e| anyhow!("grasps of `{}`: {e}", object.name))?;
-    Ok(stored.grasps)
-}
-
-/// The cache key of the grasps [`table_grasps`] gives `object`.
-pub fn grasp_key(object: &Object) -> String {
-    grasp::cache_key(object, &Gripper::panda(), &GraspConfig::default(), GRASP_SEED)
-}
-
 /// `<cases file>:<index>` of `--case`: the file and the index.
 pub fn parse_case(arg: &str) -> anyhow::Result<(PathBuf, usize)> {
     let example = "e.g. target/pomnetf/quick/cases/tabletop.json:3";
@@ -403,7 +259,7 @@ pub fn parse_case(arg: &str) -> anyhow::Result<(PathBuf, usize)> {
 /// The method named `name` by `--method`.
 pub fn parse_method(name: &str) -> anyhow::Result<Method> {
     Method::parse(name.trim())
-        .with_context(|| format!("--method {name}: not a method ({})", method_names(&Method::ALL)))
+        .with_context(|| format!("--method {name}: not a method ({})", Method::names(&Method::ALL)))
 }
 
 /// Whether two records of a case agree: solved alike, the same failure kind, the same Length
@@ -427,14 +283,6 @@ pub fn object_path_length(plan: &Plan) -> Real {
     plan.object_path.windows(2).map(|w| w[0].translation_distance(&w[1])).sum()
 }
 
-fn reach_dir(run_dir: &Path) -> PathBuf {
-    run_dir.join("cache").join("reach")
-}
-
-fn grasps_dir(run_dir: &Path) -> PathBuf {
-    run_dir.join("cache").join("grasps")
-}
-
 /// The scene of the profile named `name` (the profile names built-in scenes or files).
 fn profile_scene(profile: &Profile, name: &str) -> anyhow::Result<Scene> {
     for entry in &profile.scenes {
@@ -456,10 +304,6 @@ fn profile_hint(cases_file: &Path, profile: &Profile) -> String {
         }
         _ => String::new(),
     }
-}
-
-fn method_names(methods: &[Method]) -> String {
-    methods.iter().map(|m| m.name()).collect::<Vec<_>>().join(", ")
 }
 
 fn read_json<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> anyhow::Result<T> {

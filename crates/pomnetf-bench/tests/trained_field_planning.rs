@@ -42,9 +42,16 @@ fn a_trained_tabletop_field_plans_most_queries_and_every_plan_validates() {
         DatasetConfig { tuples_per_object: 4000, seed: 0, sampler: PairSamplerConfig::default() };
     // A step budget (the same field on any machine: no time cap, which a loaded machine hit).
     let train = TrainConfig { steps: 500, max_seconds: 3600.0, ..TrainConfig::default() };
-    let trained =
-        trained_field(&scene, &objects, &AlwaysReachable, &data, &train, dir.path(), false)
-            .unwrap();
+    let trained = trained_field(
+        &scene,
+        &objects,
+        &AlwaysReachable,
+        &data,
+        &train,
+        dir.path(),
+        &pomnetf_geometry::progress::Silent,
+    )
+    .unwrap();
     let report = trained.report.expect("trained now");
     eprintln!("trained {} steps in {:.0} s", report.steps, report.seconds);
     let evaluator = FieldEvaluator::load(dir.path()).unwrap();

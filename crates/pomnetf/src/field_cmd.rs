@@ -66,14 +66,15 @@ pub(crate) fn run_train(args: &TrainArgs<'_>) -> anyhow::Result<Value> {
     }
     std::fs::create_dir_all(args.out).with_context(|| format!("{}", args.out.display()))?;
     let data_path = args.out.join("data.safetensors");
-    let (data, reused) = pomnetf_bench::fixture::dataset_for(
+    let (data, status) = pomnetf_bench::fixture::dataset_for(
         args.scene,
         args.objects,
         args.reach,
         &data_cfg,
         &data_path,
-        true,
+        &pomnetf_bench::progress::Bars::new(),
     )?;
+    let reused = status == pomnetf_geometry::cache::Status::Reused;
     let report = train(args.scene, &data, &cfg, args.out, args.resume, true)?;
     let curve = args.out.join("loss.png");
     let title = format!("{} on {}: {:?}", args.scene.name, data.header.objects.len(), cfg.variant);

@@ -299,14 +299,7 @@ fn run(command: Command) -> anyhow::Result<Value> {
         } => {
             let meta = pomnetf_field::checkpoint::read_meta(&checkpoint)?;
             let scene = load_scene(scene.as_deref().unwrap_or(&meta.scene))?;
-            if scene.digest() != meta.scene_digest {
-                bail!(
-                    "{}: trained on scene `{}`, which differs from the scene given (`{}`)",
-                    checkpoint.display(),
-                    meta.scene,
-                    scene.name
-                );
-            }
+            pomnetf_bench::planners::check_checkpoint(&checkpoint, &meta, &scene, None)?;
             let object = load_object(&object, Collision::Hull)?;
             let goal = parse_pose(&goal).context("--goal")?;
             field_render::render_field(&checkpoint, &scene, &object, &goal, slice, cells, &out)?;

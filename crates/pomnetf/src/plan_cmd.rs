@@ -7,13 +7,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use clap::Args;
-use pomnetf_baselines::{Jist, JistArm, JistArmConfig, JistConfig, RrtConnect, RrtConnectConfig};
-use pomnetf_field::eval::FieldEvaluator;
-use pomnetf_field::train::Variant;
+use pomnetf_bench::Method;
+use pomnetf_bench::planners::{FieldCheckpoint, PlannerSettings, planner};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
-use pomnetf_plan::{FieldPlanner, FieldPlannerConfig, Limits, PlanOutcome, Planner, Problem};
-use serde::de::DeserializeOwned;
+use pomnetf_plan::{Limits, PlanOutcome, Problem};
 use serde_json::{Value, json};
 
 use crate::{Collision, load_object, load_scene, parse_pose, replay_cmd};
@@ -42,8 +40,8 @@ pub(crate) struct PlanArgs {
     #[arg(long, conflicts_with = "case")]
     checkpoint: Option<PathBuf>,
     /// The planner; a field planner's name must match the checkpoint's variant.
-    #[arg(long, value_enum, default_value_t = PlannerArg::PomNetf, conflicts_with = "case")]
-    planner: PlannerArg,
+    #[arg(long, value_enum, default_value_t = Method::PomNetf, conflicts_with = "case")]
+    planner: Method,
     /// A TOML file of planner settings: for the field planners `[flow]`, `[omanip]`,
     /// `[validation]`, `smoothing`, `[rmp]` (see docs/formats.md); for the baselines the fields
     /// of `RrtConnectConfig`, `JistConfig` or `JistArmConfig` (pomnetf-baselines).
@@ -68,140 +66,54 @@ pub(crate) struct PlanArgs {
     out: Option<PathBuf>,
 }
 
-/// The planners of Table I.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum PlannerArg {
-    /// The field planner on a POM-NeTF checkpoint.
-    PomNetf,
-    /// The field planner on an NTFields checkpoint.
-    Ntfields,
-    /// The field planner on a P-NTFields checkpoint.
-    PNtfields,
-    /// RRT-Connect in SE(3), then OManip.
-    RrtConnect,
-    /// The JIST-based planner of Table I (a navigation function guiding a tree of object
-    /// poses, then OManip).
-    Jist,
-    /// The single-grasp JIST (a Jacobian-steered tree in joint space, one grasp, no regrasp).
-    JistArm,
-}
-
-impl PlannerArg {
-    fn name(self) -> &'static str {
-        match self {
-            PlannerArg::PomNetf => "pom-netf",
-            PlannerArg::Ntfields => "ntfields",
-            PlannerArg::PNtfields => "p-ntfields",
-            PlannerArg::RrtConnect => "rrt-connect",
-            PlannerArg::Jist => "jist",
-            PlannerArg::JistArm => "jist-arm",
-        }
-    }
-
-    /// The checkpoint variant of a field planner.
-    fn variant(self) -> Option<Variant> {
-        match self {
-            PlannerArg::PomNetf => Some(Variant::PomNetf),
-            PlannerArg::Ntfields => Some(Variant::Ntfields),
-            PlannerArg::PNtfields => Some(Variant::PNtfields),
-            PlannerArg::RrtConnect | PlannerArg::Jist | PlannerArg::JistArm => None,
-        }
-    }
-}
-
 /// Runs `pomnetf plan`; the summary JSON.
 pub(crate) fn run_plan(args: &PlanArgs) -> anyhow::Result<Value> {
     if args.replay.case.is_some() {
         return replay_cmd::run_case(&args.replay, args.out.as_deref());
     }
-    let name = args.planner.name();
+    let method = args.planner;
+    let name = method.name();
     if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
         bail!("--time-limit {}: must be a positive number of seconds", args.time_limit);
     }
-    let Some(variant) = args.planner.variant() else {
-        return run_baseline(args);
-    };
-    let Some(checkpoint) = args.checkpoint.as_deref() else {
-        bail!("--planner {name} needs --checkpoint, a folder written by `pomnetf train`");
-    };
-    let meta = pomnetf_field::checkpoint::read_meta(checkpoint)?;
-    if meta.variant != variant {
-        bail!(
-            "--planner {name}: the checkpoint {} holds a `{}` field (field.toml variant); use \
-             --planner {} or another checkpoint",
-            checkpoint.display(),
-            variant_name(meta.variant),
-            variant_name(meta.variant)
-        );
+    match (method.variant(), &args.checkpoint) {
+        (Some(_), None) => {
+            bail!("--planner {name} needs --checkpoint, a folder written by `pomnetf train`")
+        }
+        (None, Some(checkpoint)) => bail!(
+            "--planner {name} plans without a field; drop --checkpoint {}",
+            checkpoint.display()
+        ),
+        _ => {}
     }
     let scene = load_scene(given(&args.scene, "--scene")?)?;
-    if scene.digest() != meta.scene_digest {
-        bail!(
-            "{}: trained on scene `{}`, which differs from the scene given (`{}`)",
-            checkpoint.display(),
-            meta.scene,
-            scene.name
-        );
-    }
+    let checkpoint = args
+        .checkpoint
+        .as_deref()
+        .map(|dir| FieldCheckpoint::open(dir, &scene, Some(method)))
+        .transpose()?;
     let object = load_object(given(&args.object, "--object")?, args.collision)?;
     let start = parse_pose(given(&args.start, "--start")?).context("--start")?;
     let goal = parse_pose(given(&args.goal, "--goal")?).context("--goal")?;
-    let cfg: FieldPlannerConfig = read_config(args.config.as_deref())?;
-    let robot = Robot::panda();
-    let grasps =
-        sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), args.grasp_seed);
-    let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal)?
-        .with_limits(Limits { time_s: args.time_limit })?;
-    let evaluator = FieldEvaluator::load(checkpoint)?;
-    let field = evaluator.bind(object.cloud())?;
-    let planner = FieldPlanner::new(name, field, cfg)?;
-    let outcome = planner.plan(&problem)?;
-    let mut summary = json!({
-        "planner": name,
-        "checkpoint": checkpoint.display().to_string(),
-        "scene": scene.name,
-        "object": object.name,
-        "object_seen_in_training": meta.objects.contains(&object.name),
-    });
-    let out = args.out.as_deref().context("--out is required")?;
-    finish_summary(&mut summary, &problem, grasps.len(), &outcome, out)?;
-    Ok(summary)
-}
-
-/// `pomnetf plan --planner rrt-connect | jist | jist-arm`: no checkpoint.
-fn run_baseline(args: &PlanArgs) -> anyhow::Result<Value> {
-    let name = args.planner.name();
-    if let Some(checkpoint) = &args.checkpoint {
-        bail!("--planner {name} plans without a field; drop --checkpoint {}", checkpoint.display());
-    }
-    let scene = load_scene(given(&args.scene, "--scene")?)?;
-    let object = load_object(given(&args.object, "--object")?, args.collision)?;
-    let start = parse_pose(given(&args.start, "--start")?).context("--start")?;
-    let goal = parse_pose(given(&args.goal, "--goal")?).context("--goal")?;
-    let planner: Box<dyn Planner> = match args.planner {
-        PlannerArg::RrtConnect => {
-            let mut cfg: RrtConnectConfig = read_config(args.config.as_deref())?;
-            cfg.seed = args.seed.unwrap_or(cfg.seed);
-            Box::new(RrtConnect::new(cfg)?)
-        }
-        PlannerArg::JistArm => {
-            let mut cfg: JistArmConfig = read_config(args.config.as_deref())?;
-            cfg.seed = args.seed.unwrap_or(cfg.seed);
-            Box::new(JistArm::new(cfg)?)
-        }
-        _ => {
-            let mut cfg: JistConfig = read_config(args.config.as_deref())?;
-            cfg.seed = args.seed.unwrap_or(cfg.seed);
-            Box::new(Jist::new(cfg)?)
-        }
-    };
+    let field = checkpoint.as_ref().map(|c| c.evaluator.bind(object.cloud())).transpose()?;
+    let settings = PlannerSettings { config: args.config.as_deref(), seed: args.seed };
+    let planner = planner(method, field.as_ref(), &settings)?;
     let robot = Robot::panda();
     let grasps =
         sample_grasps_seeded(&object, &Gripper::panda(), &GraspConfig::default(), args.grasp_seed);
     let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal)?
         .with_limits(Limits { time_s: args.time_limit })?;
     let outcome = planner.plan(&problem)?;
-    let mut summary = json!({ "planner": name, "scene": scene.name, "object": object.name });
+    let mut summary = match &checkpoint {
+        Some(c) => json!({
+            "planner": name,
+            "checkpoint": c.dir.display().to_string(),
+            "scene": scene.name,
+            "object": object.name,
+            "object_seen_in_training": c.meta.objects.contains(&object.name),
+        }),
+        None => json!({ "planner": name, "scene": scene.name, "object": object.name }),
+    };
     let out = args.out.as_deref().context("--out is required")?;
     finish_summary(&mut summary, &problem, grasps.len(), &outcome, out)?;
     Ok(summary)
@@ -242,18 +154,4 @@ fn finish_summary(
 /// The value of a flag that clap requires without `--case`.
 fn given<'a>(value: &'a Option<String>, flag: &str) -> anyhow::Result<&'a str> {
     value.as_deref().with_context(|| format!("{flag} is required (or --case)"))
-}
-
-fn variant_name(variant: Variant) -> String {
-    serde_json::to_value(variant)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_else(|| format!("{variant:?}"))
-}
-
-/// The planner settings of `--config`, or the defaults.
-fn read_config<C: DeserializeOwned + Default>(path: Option<&Path>) -> anyhow::Result<C> {
-    let Some(path) = path else { return Ok(C::default()) };
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
-    toml::from_str(&text).with_context(|| format!("{}: not a planner config", path.display()))
 }

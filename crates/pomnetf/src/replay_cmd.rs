@@ -8,10 +8,10 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::Args;
 use pomnetf_bench::profile::Profile;
+use pomnetf_bench::records::CaseRecord;
 use pomnetf_bench::replay::{
     ReplayOptions, Stored, object_path_length, parse_case, parse_method, replay,
 };
-use pomnetf_bench::reproduce::CaseRecord;
 use pomnetf_plan::PlanOutcome;
 use serde_json::{Value, json};
 

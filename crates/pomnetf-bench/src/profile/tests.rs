@@ -5,7 +5,7 @@ fn the_shipped_profiles_load_and_name_their_file() {
     for name in ["quick", "smoke", "paper"] {
         let p = Profile::resolve(name).unwrap();
         assert_eq!(p.name, name);
-        assert_eq!(p.methods, Method::ALL, "{name} runs every row of Table I");
+        assert_eq!(p.methods, Method::TABLE_I, "{name} runs every row of Table I");
         assert_eq!(p.scenes, ["tabletop", "u_tunnel", "cabinet"]);
         resolve_objects(&p.seen_objects, None).unwrap();
         resolve_objects(&p.unseen_objects, None).unwrap();

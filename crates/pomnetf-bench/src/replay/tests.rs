@@ -1,7 +1,10 @@
 use pomnetf_plan::Timings;
 
 use super::*;
-use crate::reproduce::{Results, RunOptions, run};
+use pomnetf_geometry::progress::Silent;
+
+use crate::records::Results;
+use crate::reproduce::{RunOptions, run};
 
 /// The smoke profile's sizes on one scene, with one sampling method and one field method
 /// (a field of 5 steps: its cases fail), and a 5 s limit: the solved case takes a fraction of
@@ -29,9 +32,8 @@ fn run_pipeline(profile: &Profile, run_dir: &Path) -> Results {
         objects_dir: None,
         train_only: false,
         check_plans: false,
-        progress: false,
     };
-    run(&opts).unwrap()
+    run(&opts, &Silent).unwrap()
 }
 
 fn options(profile: &Profile, run_dir: &Path, case: usize, method: Method) -> ReplayOptions {
@@ -157,20 +159,6 @@ fn copy_dir(from: &Path, to: &Path) {
     for entry in std::fs::read_dir(from).unwrap() {
         let path = entry.unwrap().path();
         std::fs::copy(&path, to.join(path.file_name().unwrap())).unwrap();
-    }
-}
-
-#[test]
-fn the_table_plans_with_the_grasps_as_stored() {
-    // A run that samples the grasps plans with the bits every later run and replay reads
-    // (the sampler's own grasps differ from the file's in the last bits of some quaternions).
-    let dir = tempfile::tempdir().unwrap();
-    for name in ["061_foam_brick", "004_sugar_box"] {
-        let object = Object::builtin(name).unwrap();
-        let sampled = table_grasps(dir.path(), &object).unwrap();
-        assert!(!sampled.is_empty());
-        assert_eq!(sampled, stored_grasps(dir.path(), &object).unwrap(), "{name}");
-        assert_eq!(sampled, table_grasps(dir.path(), &object).unwrap(), "{name}, reused");
     }
 }
 

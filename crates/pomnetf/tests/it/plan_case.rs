@@ -1,6 +1,7 @@
 //! `pomnetf plan --case`: a case of a reproduce run replayed beside the run's record.
 
-use pomnetf_bench::profile::{Method, Profile};
+use pomnetf_bench::Method;
+use pomnetf_bench::profile::Profile;
 use pomnetf_bench::reproduce::{RunOptions, run};
 
 use super::{check_error, ok_json};
@@ -25,9 +26,8 @@ fn tiny_run(out: &std::path::Path) -> (Profile, String) {
         objects_dir: None,
         train_only: false,
         check_plans: false,
-        progress: false,
     };
-    run(&opts).unwrap();
+    run(&opts, &pomnetf_geometry::progress::Silent).unwrap();
     let file = out.join("plan-case-test.toml");
     std::fs::write(&file, toml::to_string(&profile).unwrap()).unwrap();
     (profile, file.to_str().unwrap().to_string())
