@@ -34,6 +34,7 @@ use anyhow::{Context, bail};
 mod bench_check;
 mod readme;
 mod record;
+mod results;
 mod tables;
 #[cfg(test)]
 mod tidy;
@@ -222,15 +223,17 @@ fn reproduce(args: &[String], table: Table) -> anyhow::Result<()> {
         .with_context(|| format!("{}", results_path.display()))?;
     let results: serde_json::Value = serde_json::from_str(&text)
         .with_context(|| format!("{}: not a pomnetf-bench record", results_path.display()))?;
+    let typed =
+        results::Results::parse(&results).with_context(|| format!("{}", results_path.display()))?;
     let (md, json, stem) = match table {
         Table::One => {
             let (md, json) =
-                tables::table1(&results).with_context(|| format!("{}", results_path.display()))?;
+                tables::table1(&typed).with_context(|| format!("{}", results_path.display()))?;
             (md, json, "table1")
         }
         Table::Two => {
             let (md, json) =
-                tables::table2(&results).with_context(|| format!("{}", results_path.display()))?;
+                tables::table2(&typed).with_context(|| format!("{}", results_path.display()))?;
             (md, json, "table2")
         }
     };

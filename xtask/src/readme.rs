@@ -12,6 +12,7 @@ use std::path::Path;
 use anyhow::{Context, bail};
 
 use crate::record::{self, Record};
+use crate::results::Results;
 use crate::tables;
 
 /// The line before the rendered results in README.md.
@@ -70,7 +71,7 @@ pub(crate) fn render_section(records: &[(String, Record)]) -> anyhow::Result<Str
 
 /// One record's part of the section; `path` is the record's, from the project root.
 pub(crate) fn render_record(path: &Path, rec: &Record) -> anyhow::Result<String> {
-    let results = &rec.results;
+    let results = &Results::parse(&rec.results)?;
     let short = rec.commit.get(..7).unwrap_or(&rec.commit);
     let state = match rec.dirty {
         Some(false) => String::new(),

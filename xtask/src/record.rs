@@ -15,6 +15,9 @@ use anyhow::{Context, bail};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use crate::results::Results;
+use crate::tables;
+
 /// The version of the record format.
 pub(crate) const RECORD_SCHEMA: u32 = 1;
 
@@ -143,18 +146,20 @@ pub(crate) fn check(record: &Record) -> anyhow::Result<()> {
         bail!("`commit` is `{}`, not a full commit hash", record.commit);
     }
     check_date(&record.date).context("`date`")?;
-    let results = &record.results;
-    for (key, ours) in [("profile", &record.profile), ("machine", &record.machine)] {
-        let theirs = results.get(key).and_then(Value::as_str);
-        if theirs != Some(ours.as_str()) {
+    let results = Results::parse(&record.results).context("`results`")?;
+    for (key, ours, theirs) in [
+        ("profile", &record.profile, &results.profile),
+        ("machine", &record.machine, &results.machine),
+    ] {
+        if theirs != ours {
             bail!("`{key}` is `{ours}` but `results.{key}` is {theirs:?}");
         }
     }
-    let wall = results.get("wall_seconds").and_then(Value::as_f64);
-    if wall != Some(record.wall_seconds) {
+    let wall = results.wall_seconds;
+    if wall != record.wall_seconds {
         bail!("`wall_seconds` is {} but `results.wall_seconds` is {wall:?}", record.wall_seconds);
     }
-    crate::readme::render_record(Path::new("<record>"), record).map(drop).context("`results`")
+    tables::check_renders(&results).context("`results`")
 }
 
 /// Reads and checks a record.

@@ -6,18 +6,11 @@ use anyhow::{Context, bail};
 use serde::Serialize;
 use serde_json::Value;
 
+use crate::results::{MethodResults, Results, SceneResults};
+
 /// The scenes of the paper's tables: our name, the paper's column title.
 pub(crate) const SCENES: [(&str, &str); 3] =
     [("tabletop", "Table w/ obs"), ("u_tunnel", "U-shaped Tunnel"), ("cabinet", "Cabinet")];
-
-/// The rows: our method name, the paper's row title.
-pub(crate) const METHODS: [(&str, &str); 5] = [
-    ("pom-netf", "Ours"),
-    ("p-ntfields", "P-NTFields"),
-    ("ntfields", "NTFields"),
-    ("rrt-connect", "RRT-Connect"),
-    ("jist", "JIST-Based"),
-];
 
 /// One cell group of the paper's Table I: Time (s) mean, std; Length (m) mean, std; SR (%).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -38,88 +31,123 @@ const fn cell(time: f64, time_std: f64, length: f64, length_std: f64, sr: f64) -
     PaperCell { time, time_std, length, length_std, sr }
 }
 
-/// The paper's Table I, rows as [`METHODS`], columns as [`SCENES`].
-pub(crate) const PAPER_TABLE1: [[PaperCell; 3]; 5] = [
-    [
-        cell(0.065, 0.009, 1.153, 0.121, 98.8),
-        cell(0.065, 0.053, 1.704, 1.683, 94.4),
-        cell(0.048, 0.014, 0.819, 0.227, 98.8),
-    ],
-    [
-        cell(0.066, 0.008, 1.144, 0.115, 98.4),
-        cell(0.067, 0.024, 1.789, 1.712, 94.2),
-        cell(0.052, 0.015, 0.831, 0.227, 99.2),
-    ],
-    [
-        cell(0.074, 0.012, 1.196, 0.124, 96.8),
-        cell(0.074, 0.095, 1.811, 2.046, 87.6),
-        cell(0.062, 0.018, 0.913, 0.308, 99.2),
-    ],
-    [
-        cell(0.340, 0.720, 2.961, 1.813, 98.4),
-        cell(0.821, 3.121, 3.537, 3.213, 92.0),
-        cell(0.153, 0.170, 1.420, 0.408, 97.2),
-    ],
-    [
-        cell(0.530, 0.944, 3.360, 1.945, 100.0),
-        cell(1.206, 4.186, 3.819, 3.452, 97.2),
-        cell(0.235, 2.947, 1.503, 0.546, 100.0),
-    ],
+/// The paper's rows, one per method of its Table I: our method name (pomnetf-bench's
+/// `Method::name`, as the records name it), the paper's row title, its Table I cells (columns
+/// as [`SCENES`]) and, for a field method, its Table II hours. The rows of our tables are the
+/// methods of the record, in this order (others after, under their own names).
+pub(crate) const PAPER: [PaperRow; 5] = [
+    PaperRow {
+        method: "pom-netf",
+        title: "Ours",
+        table1: [
+            cell(0.065, 0.009, 1.153, 0.121, 98.8),
+            cell(0.065, 0.053, 1.704, 1.683, 94.4),
+            cell(0.048, 0.014, 0.819, 0.227, 98.8),
+        ],
+        hours: Some([1.29, 1.33, 1.38]),
+    },
+    PaperRow {
+        method: "p-ntfields",
+        title: "P-NTFields",
+        table1: [
+            cell(0.066, 0.008, 1.144, 0.115, 98.4),
+            cell(0.067, 0.024, 1.789, 1.712, 94.2),
+            cell(0.052, 0.015, 0.831, 0.227, 99.2),
+        ],
+        hours: Some([2.73, 2.59, 2.96]),
+    },
+    PaperRow {
+        method: "ntfields",
+        title: "NTFields",
+        table1: [
+            cell(0.074, 0.012, 1.196, 0.124, 96.8),
+            cell(0.074, 0.095, 1.811, 2.046, 87.6),
+            cell(0.062, 0.018, 0.913, 0.308, 99.2),
+        ],
+        hours: Some([1.30, 1.31, 1.34]),
+    },
+    PaperRow {
+        method: "rrt-connect",
+        title: "RRT-Connect",
+        table1: [
+            cell(0.340, 0.720, 2.961, 1.813, 98.4),
+            cell(0.821, 3.121, 3.537, 3.213, 92.0),
+            cell(0.153, 0.170, 1.420, 0.408, 97.2),
+        ],
+        hours: None,
+    },
+    PaperRow {
+        method: "jist",
+        title: "JIST-Based",
+        table1: [
+            cell(0.530, 0.944, 3.360, 1.945, 100.0),
+            cell(1.206, 4.186, 3.819, 3.452, 97.2),
+            cell(0.235, 2.947, 1.503, 0.546, 100.0),
+        ],
+        hours: None,
+    },
 ];
 
-/// The paper's Table II: training hours, rows pom-netf, p-ntfields, ntfields; columns as
-/// [`SCENES`].
-pub(crate) const PAPER_TABLE2: [[f64; 3]; 3] =
-    [[1.29, 1.33, 1.38], [2.73, 2.59, 2.96], [1.30, 1.31, 1.34]];
+/// A row of the paper's tables.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PaperRow {
+    /// Our name of the method.
+    pub(crate) method: &'static str,
+    /// The paper's row title.
+    pub(crate) title: &'static str,
+    /// Its Table I cells, columns as [`SCENES`].
+    pub(crate) table1: [PaperCell; 3],
+    /// Its Table II training hours, columns as [`SCENES`] (field methods).
+    pub(crate) hours: Option<[f64; 3]>,
+}
 
 fn scene_index(name: &str) -> Option<usize> {
     SCENES.iter().position(|(s, _)| *s == name)
 }
 
-fn method_index(name: &str) -> Option<usize> {
-    METHODS.iter().position(|(m, _)| *m == name)
+/// The paper's row of a method, if any.
+fn paper_row(name: &str) -> Option<&'static PaperRow> {
+    PAPER.iter().find(|r| r.method == name)
 }
 
-fn num(v: &Value, key: &str) -> Option<f64> {
-    v.get(key).and_then(Value::as_f64)
+/// A method's row title: the paper's, else its own name.
+fn row_title(name: &str) -> &str {
+    paper_row(name).map_or(name, |r| r.title)
 }
 
-/// The record's `profile` and `machine`, `?` where missing.
-fn profile_and_machine(results: &Value) -> (&str, &str) {
-    let text = |key: &str| results.get(key).and_then(Value::as_str).unwrap_or("?");
-    (text("profile"), text("machine"))
+/// A scene's column title: the paper's, else its own name.
+fn scene_title(name: &str) -> &str {
+    scene_index(name).map_or(name, |i| SCENES[i].1)
 }
 
 /// The record's scenes, at least one.
-fn scenes_of(results: &Value) -> anyhow::Result<&[Value]> {
-    let scenes = results.get("scenes").and_then(Value::as_array).context("no `scenes`")?;
-    if scenes.is_empty() {
+fn scenes_of(results: &Results) -> anyhow::Result<&[SceneResults]> {
+    if results.scenes.is_empty() {
         bail!("the record has no scenes");
     }
-    Ok(scenes)
+    Ok(&results.scenes)
+}
+
+/// The names in `names` once each, in the paper's row order (others last).
+fn in_paper_order<'a>(names: impl Iterator<Item = &'a str>) -> Vec<String> {
+    let mut methods: Vec<String> = Vec::new();
+    for name in names {
+        if !methods.iter().any(|x| x == name) {
+            methods.push(name.to_string());
+        }
+    }
+    methods.sort_by_key(|m| PAPER.iter().position(|r| r.method == m).unwrap_or(usize::MAX));
+    methods
 }
 
 /// The methods planned in any scene, in the paper's row order (others last).
-fn methods_of(scenes: &[Value]) -> anyhow::Result<Vec<String>> {
-    let mut methods: Vec<String> = Vec::new();
-    for s in scenes {
-        for m in s.get("methods").and_then(Value::as_array).context("a scene without `methods`")? {
-            let name = m.get("method").and_then(Value::as_str).context("a method without name")?;
-            if !methods.iter().any(|x| x == name) {
-                methods.push(name.to_string());
-            }
-        }
-    }
-    methods.sort_by_key(|m| method_index(m).unwrap_or(usize::MAX));
-    Ok(methods)
+fn methods_of(scenes: &[SceneResults]) -> Vec<String> {
+    in_paper_order(scenes.iter().flat_map(|s| s.methods.iter().map(|m| m.method.as_str())))
 }
 
 /// A scene's results of one method.
-fn method_in<'a>(scene: &'a Value, method: &str) -> Option<&'a Value> {
-    scene
-        .get("methods")
-        .and_then(Value::as_array)
-        .and_then(|ms| ms.iter().find(|m| m.get("method").and_then(Value::as_str) == Some(method)))
+fn method_in<'a>(scene: &'a SceneResults, method: &str) -> Option<&'a MethodResults> {
+    scene.methods.iter().find(|m| m.method == method)
 }
 
 fn pm(mean: Option<f64>, std: Option<f64>, digits: usize) -> String {
@@ -130,9 +158,9 @@ fn pm(mean: Option<f64>, std: Option<f64>, digits: usize) -> String {
 }
 
 /// Table I as Markdown (under its own heading) and as JSON; see [`table1_body`].
-pub(crate) fn table1(results: &Value) -> anyhow::Result<(String, Value)> {
+pub(crate) fn table1(results: &Results) -> anyhow::Result<(String, Value)> {
     let (body, json) = table1_body(results)?;
-    let (profile, machine) = profile_and_machine(results);
+    let (profile, machine) = (&results.profile, &results.machine);
     Ok((format!("## Table I ({profile} profile, {machine})\n\n{body}"), json))
 }
 
@@ -140,52 +168,51 @@ pub(crate) fn table1(results: &Value) -> anyhow::Result<(String, Value)> {
 /// Markdown and as JSON (ours and the paper's per method and scene); checks the record's
 /// structure and sanity bounds on the way (every method of the record present in every scene,
 /// SR in [0, 100], times and lengths of solved plans positive and finite).
-pub(crate) fn table1_body(results: &Value) -> anyhow::Result<(String, Value)> {
+pub(crate) fn table1_body(results: &Results) -> anyhow::Result<(String, Value)> {
     let scenes = scenes_of(results)?;
-    let methods = methods_of(scenes)?;
-    let (profile, machine) = profile_and_machine(results);
+    let methods = methods_of(scenes);
     let mut md = String::new();
     let mut header = "| Method |".to_string();
     let mut rule = "|---|".to_string();
     for s in scenes {
-        let name = s.get("scene").and_then(Value::as_str).unwrap_or("?");
-        let title = scene_index(name).map_or(name, |i| SCENES[i].1);
-        let cases = s.get("cases").and_then(Value::as_u64).unwrap_or(0);
-        write!(header, " {title} ({cases} cases): Time (s) | Length (m) | SR (%) |").ok();
+        let title = scene_title(&s.scene);
+        write!(header, " {title} ({} cases): Time (s) | Length (m) | SR (%) |", s.cases).ok();
         rule.push_str("---|---|---|");
     }
     writeln!(md, "{header}\n{rule}").ok();
     let mut json_rows = Vec::new();
     for method in &methods {
-        let row_title = method_index(method).map_or(method.as_str(), |i| METHODS[i].1);
+        let row_title = row_title(method);
         let mut line = format!("| {row_title} |");
         let mut json_cells = Vec::new();
         for s in scenes {
-            let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
+            let scene = s.scene.as_str();
             let m = method_in(s, method)
                 .with_context(|| format!("{scene}: no results for {method}"))?;
-            let sum = m.get("summary").with_context(|| format!("{scene} {method}: no summary"))?;
-            let sr = num(sum, "success_percent")
+            let sum = &m.summary;
+            let sr = sum
+                .success_percent
                 .with_context(|| format!("{scene} {method}: no success_percent"))?;
             if !(0.0..=100.0).contains(&sr) {
                 bail!("{scene} {method}: SR {sr} outside [0, 100]");
             }
-            let solved = sum.get("solved").and_then(Value::as_u64).unwrap_or(0);
-            for key in ["time_mean_s", "length_mean_m"] {
-                match num(sum, key) {
+            for (key, value) in
+                [("time_mean_s", sum.time_mean_s), ("length_mean_m", sum.length_mean_m)]
+            {
+                match value {
                     Some(v) if !(v.is_finite() && v > 0.0) => {
                         bail!("{scene} {method}: {key} = {v} is not positive")
                     }
-                    None if solved > 0 => bail!("{scene} {method}: {key} missing"),
+                    None if sum.solved > 0 => bail!("{scene} {method}: {key} missing"),
                     _ => {}
                 }
             }
-            let paper = match (method_index(method), scene_index(scene)) {
-                (Some(r), Some(c)) => Some(PAPER_TABLE1[r][c]),
+            let paper = match (paper_row(method), scene_index(scene)) {
+                (Some(r), Some(c)) => Some(r.table1[c]),
                 _ => None,
             };
-            let ours_t = pm(num(sum, "time_mean_s"), num(sum, "time_std_s"), 3);
-            let ours_l = pm(num(sum, "length_mean_m"), num(sum, "length_std_m"), 3);
+            let ours_t = pm(sum.time_mean_s, sum.time_std_s, 3);
+            let ours_l = pm(sum.length_mean_m, sum.length_std_m, 3);
             let (pt, pl, psr) = match paper {
                 Some(p) => (
                     format!(" [{:.3} ± {:.3}]", p.time, p.time_std),
@@ -214,11 +241,10 @@ pub(crate) fn table1_body(results: &Value) -> anyhow::Result<(String, Value)> {
     // What the cases ask: how far apart their ends are, how long the shortest solution.
     let mut case_stats = Vec::new();
     for s in scenes {
-        let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
-        let cases = s.get("cases").and_then(Value::as_u64).unwrap_or(0);
-        let straight = num(s, "straight_distance_mean_m");
-        let shortest = num(s, "shortest_length_mean_m");
-        let turned = s.get("turned_cases").and_then(Value::as_u64);
+        let (scene, cases) = (s.scene.as_str(), s.cases);
+        let straight = s.straight_distance_mean_m;
+        let shortest = s.shortest_length_mean_m;
+        let turned = s.turned_cases;
         let fmt = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3} m"));
         writeln!(
             md,
@@ -238,11 +264,11 @@ pub(crate) fn table1_body(results: &Value) -> anyhow::Result<(String, Value)> {
             "turned_cases": turned,
         }));
     }
-    let wall = num(results, "wall_seconds").unwrap_or(0.0);
+    let wall = results.wall_seconds;
     writeln!(md, "\nThis run took {:.1} min (reused artefacts cost nothing).", wall / 60.0).ok();
     let json = serde_json::json!({
-        "profile": profile,
-        "machine": machine,
+        "profile": results.profile,
+        "machine": results.machine,
         "wall_seconds": wall,
         "rows": json_rows,
         "cases": case_stats,
@@ -251,9 +277,9 @@ pub(crate) fn table1_body(results: &Value) -> anyhow::Result<(String, Value)> {
 }
 
 /// Table II as Markdown (under its own heading) and as JSON; see [`table2_body`].
-pub(crate) fn table2(results: &Value) -> anyhow::Result<(String, Value)> {
+pub(crate) fn table2(results: &Results) -> anyhow::Result<(String, Value)> {
     let (body, json) = table2_body(results)?;
-    let (profile, machine) = profile_and_machine(results);
+    let (profile, machine) = (&results.profile, &results.machine);
     Ok((
         format!("## Table II: training time, hours ({profile} profile, {machine})\n\n{body}"),
         json,
@@ -265,38 +291,37 @@ pub(crate) fn table2(results: &Value) -> anyhow::Result<(String, Value)> {
 /// it trained and the seconds per step; where a method trained fewer steps than the most any
 /// method trained in that scene, also the hours derived at that step count (its seconds per
 /// step times those steps), marked as derived; then per scene the per-step time of P-NTFields
-/// and NTFields over POM-NeTF's. The paper's hours are in brackets.
-pub(crate) fn table2_body(results: &Value) -> anyhow::Result<(String, Value)> {
+/// and NTFields over POM-NeTF's. The paper's hours are in brackets. The rows are the paper's
+/// field methods ([`PaperRow::hours`]) that trained in some scene.
+pub(crate) fn table2_body(results: &Results) -> anyhow::Result<(String, Value)> {
     let scenes = scenes_of(results)?;
     let mut md = String::new();
     let mut header = "| Method |".to_string();
     let mut rule = "|---|".to_string();
     for s in scenes {
-        let name = s.get("scene").and_then(Value::as_str).unwrap_or("?");
-        write!(header, " {} |", scene_index(name).map_or(name, |i| SCENES[i].1)).ok();
+        write!(header, " {} |", scene_title(&s.scene)).ok();
         rule.push_str("---|");
     }
     writeln!(md, "{header}\n{rule}").ok();
-    // Per scene, the training of each field method (in `METHODS` order) and the most steps.
-    let mut trainings: Vec<[Option<Training>; 3]> = Vec::new();
+    let fields: Vec<&PaperRow> = PAPER.iter().filter(|r| r.hours.is_some()).collect();
+    // Per scene, the training of each field method (in the paper's order).
+    let mut trainings: Vec<Vec<Option<Training>>> = Vec::new();
     for s in scenes {
-        let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
-        let mut per_method = [None; 3];
-        for (slot, (method, _)) in per_method.iter_mut().zip(METHODS.iter()) {
-            *slot = training_of(s, scene, method)?;
-        }
+        let per_method =
+            fields.iter().map(|r| training_of(s, r.method)).collect::<anyhow::Result<_>>()?;
         trainings.push(per_method);
     }
     let mut rows = Vec::new();
-    for (r, (method, title)) in METHODS.iter().take(3).enumerate() {
+    for (r, row) in fields.iter().enumerate() {
         if trainings.iter().all(|t| t[r].is_none()) {
             continue;
         }
+        let (method, title) = (row.method, row.title);
         let mut line = format!("| {title} |");
         let mut cells = Vec::new();
         for (s, per_method) in scenes.iter().zip(&trainings) {
-            let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
-            let paper = scene_index(scene).map(|c| PAPER_TABLE2[r][c]);
+            let scene = s.scene.as_str();
+            let paper = scene_index(scene).and_then(|c| row.hours.map(|h| h[c]));
             let paper_text = paper.map_or(String::new(), |p| format!(" [{p:.2}]"));
             let Some(t) = per_method[r] else {
                 write!(line, " –{paper_text} |").ok();
@@ -344,16 +369,23 @@ pub(crate) fn table2_body(results: &Value) -> anyhow::Result<(String, Value)> {
          says P-NTFields costs about twice POM-NeTF per step):\n"
     )
     .ok();
+    // The ratios' rows: POM-NeTF (0), P-NTFields (1), NTFields (2).
+    let index = |name: &str| fields.iter().position(|r| r.method == name);
+    let ratio_rows = [index("pom-netf"), index("p-ntfields"), index("ntfields")];
     let mut ratios = Vec::new();
     for (s, per_method) in scenes.iter().zip(&trainings) {
-        let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
-        let per_step = |r: usize| per_method[r].map(|t| t.seconds / t.steps as f64);
+        let scene = s.scene.as_str();
+        let training = |r: usize| ratio_rows[r].and_then(|i| per_method[i]);
+        let hours = |r: usize| {
+            let c = scene_index(scene)?;
+            ratio_rows[r].and_then(|i| fields[i].hours).map(|h| h[c])
+        };
+        let per_step = |r: usize| training(r).map(|t| t.seconds / t.steps as f64);
         let ratio = |r: usize| match (per_step(r), per_step(0)) {
             (Some(a), Some(b)) if b > 0.0 => Some(a / b),
             _ => None,
         };
-        let paper_ratio =
-            |r: usize| scene_index(scene).map(|c| PAPER_TABLE2[r][c] / PAPER_TABLE2[0][c]);
+        let paper_ratio = |r: usize| Some(hours(r)? / hours(0)?);
         let text = |r: usize| {
             let ours = ratio(r).map_or("–".to_string(), |x| format!("{x:.2}"));
             let paper = paper_ratio(r).map_or(String::new(), |x| format!(" [{x:.2}]"));
@@ -374,9 +406,9 @@ pub(crate) fn table2_body(results: &Value) -> anyhow::Result<(String, Value)> {
             "paper_hours_ntfields_over_pom_netf": paper_ratio(2),
         }));
     }
-    let (profile, machine) = profile_and_machine(results);
     let json = serde_json::json!({
-        "profile": profile, "machine": machine, "rows": rows, "per_step_ratios": ratios,
+        "profile": results.profile, "machine": results.machine, "rows": rows,
+        "per_step_ratios": ratios,
     });
     Ok((md, json))
 }
@@ -392,22 +424,18 @@ struct Training {
 
 /// The training of `method` in a scene's `training` list, checked (positive finite seconds, at
 /// least one step); `None` when the scene has none for it.
-fn training_of(s: &Value, scene: &str, method: &str) -> anyhow::Result<Option<Training>> {
-    let Some(list) = s.get("training") else { return Ok(None) };
-    let list = list.as_array().with_context(|| format!("{scene}: `training` is not a list"))?;
-    let Some((i, rec)) = list
-        .iter()
-        .enumerate()
-        .find(|(_, x)| x.get("method").and_then(Value::as_str) == Some(method))
+fn training_of(s: &SceneResults, method: &str) -> anyhow::Result<Option<Training>> {
+    let scene = s.scene.as_str();
+    let Some(list) = &s.training else { return Ok(None) };
+    let Some((i, rec)) = list.iter().enumerate().find(|(_, x)| x.method.as_deref() == Some(method))
     else {
         return Ok(None);
     };
-    let seconds = num(rec, "seconds")
+    let seconds = rec
+        .seconds
         .with_context(|| format!("{scene}: `training[{i}].seconds` ({method}) missing"))?;
-    let steps = rec
-        .get("steps")
-        .and_then(Value::as_u64)
-        .with_context(|| format!("{scene}: `training[{i}].steps` ({method}) missing"))?;
+    let steps =
+        rec.steps.with_context(|| format!("{scene}: `training[{i}].steps` ({method}) missing"))?;
     if !(seconds.is_finite() && seconds > 0.0) {
         bail!("{scene}: `training[{i}].seconds` ({method}) = {seconds} is not positive");
     }
@@ -420,14 +448,14 @@ fn training_of(s: &Value, scene: &str, method: &str) -> anyhow::Result<Option<Tr
 /// The cases' outcomes per method and scene as Markdown, recomputed from the per-case records
 /// (and checked against each summary): SR on seen and on unseen objects, then the failures by
 /// kind (the records' `failure`).
-pub(crate) fn outcomes(results: &Value) -> anyhow::Result<String> {
+pub(crate) fn outcomes(results: &Results) -> anyhow::Result<String> {
     let scenes = scenes_of(results)?;
-    let methods = methods_of(scenes)?;
+    let methods = methods_of(scenes);
     let mut outcomes = Vec::new();
     for method in &methods {
         let mut row = Vec::new();
         for s in scenes {
-            let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
+            let scene = s.scene.as_str();
             let m = method_in(s, method)
                 .with_context(|| format!("{scene}: no results for {method}"))?;
             row.push(case_outcomes(scene, method, m)?);
@@ -438,8 +466,7 @@ pub(crate) fn outcomes(results: &Value) -> anyhow::Result<String> {
     let mut failure_header = "| Method |".to_string();
     let mut rule = "|---|".to_string();
     for (c, s) in scenes.iter().enumerate() {
-        let name = s.get("scene").and_then(Value::as_str).unwrap_or("?");
-        let title = scene_index(name).map_or(name, |i| SCENES[i].1);
+        let title = scene_title(&s.scene);
         // Every method plans the same cases; the first row's counts are the scene's.
         let (seen, unseen) = outcomes.first().map_or((0, 0), |r| (r[c].seen, r[c].unseen));
         write!(sr_header, " {title} ({seen} seen / {unseen} unseen) |").ok();
@@ -448,8 +475,7 @@ pub(crate) fn outcomes(results: &Value) -> anyhow::Result<String> {
     }
     let mut md = format!("SR (%) on seen / unseen objects:\n\n{sr_header}\n{rule}\n");
     for (method, row) in methods.iter().zip(&outcomes) {
-        let title = method_index(method).map_or(method.as_str(), |i| METHODS[i].1);
-        write!(md, "| {title} |").ok();
+        write!(md, "| {} |", row_title(method)).ok();
         for o in row {
             let sr = |solved: usize, n: usize| {
                 if n == 0 {
@@ -465,8 +491,7 @@ pub(crate) fn outcomes(results: &Value) -> anyhow::Result<String> {
     write!(md, "\nFailed cases by kind (the records' `failure`):\n\n{failure_header}\n{rule}\n")
         .ok();
     for (method, row) in methods.iter().zip(&outcomes) {
-        let title = method_index(method).map_or(method.as_str(), |i| METHODS[i].1);
-        write!(md, "| {title} |").ok();
+        write!(md, "| {} |", row_title(method)).ok();
         for o in row {
             let kinds: Vec<String> =
                 o.failures.iter().map(|(kind, n)| format!("{kind} {n}")).collect();
@@ -489,19 +514,16 @@ struct CaseOutcomes {
     failures: std::collections::BTreeMap<String, usize>,
 }
 
-fn case_outcomes(scene: &str, method: &str, m: &Value) -> anyhow::Result<CaseOutcomes> {
-    let records = m
-        .get("records")
-        .and_then(Value::as_array)
-        .with_context(|| format!("{scene} {method}: no `records`"))?;
+fn case_outcomes(scene: &str, method: &str, m: &MethodResults) -> anyhow::Result<CaseOutcomes> {
+    let records = m.records.as_ref().with_context(|| format!("{scene} {method}: no `records`"))?;
     let mut res = CaseOutcomes::default();
     for (i, r) in records.iter().enumerate() {
-        let field = |key: &str| {
-            r.get(key).and_then(Value::as_bool).with_context(|| {
+        let field = |key: &str, value: Option<bool>| {
+            value.with_context(|| {
                 format!("{scene} {method}: `records[{i}].{key}` missing or not a boolean")
             })
         };
-        let (seen, solved) = (field("seen")?, field("solved")?);
+        let (seen, solved) = (field("seen", r.seen)?, field("solved", r.solved)?);
         let (n, n_solved) = if seen {
             (&mut res.seen, &mut res.seen_solved)
         } else {
@@ -511,27 +533,30 @@ fn case_outcomes(scene: &str, method: &str, m: &Value) -> anyhow::Result<CaseOut
         if solved {
             *n_solved += 1;
         } else {
-            let kind = r.get("failure").and_then(Value::as_str).unwrap_or("unknown");
+            let kind = r.failure.as_deref().unwrap_or("unknown");
             *res.failures.entry(kind.to_string()).or_default() += 1;
         }
     }
     // The summary is what Table I shows: it must be the records' own.
-    let sum = m.get("summary").with_context(|| format!("{scene} {method}: no `summary`"))?;
+    let sum = &m.summary;
     let cases = records.len();
     let solved = res.seen_solved + res.unseen_solved;
-    for (key, ours) in [("cases", cases), ("solved", solved)] {
-        let theirs = sum.get(key).and_then(Value::as_u64);
+    for (key, theirs, ours) in [("cases", sum.cases, cases), ("solved", Some(sum.solved), solved)] {
         if theirs != Some(ours as u64) {
             bail!("{scene} {method}: `summary.{key}` is {theirs:?}, the records give {ours}");
         }
     }
     let percent = |k: usize, n: usize| (n > 0).then(|| 100.0 * k as f64 / n as f64);
-    for (key, ours) in [
-        ("success_percent", percent(solved, cases)),
-        ("seen_success_percent", percent(res.seen_solved, res.seen)),
-        ("unseen_success_percent", percent(res.unseen_solved, res.unseen)),
+    for (key, theirs, ours) in [
+        ("success_percent", sum.success_percent, percent(solved, cases)),
+        ("seen_success_percent", sum.seen_success_percent, percent(res.seen_solved, res.seen)),
+        (
+            "unseen_success_percent",
+            sum.unseen_success_percent,
+            percent(res.unseen_solved, res.unseen),
+        ),
     ] {
-        if let (Some(theirs), Some(ours)) = (num(sum, key), ours)
+        if let (Some(theirs), Some(ours)) = (theirs, ours)
             && (theirs - ours).abs() > 1e-9
         {
             bail!("{scene} {method}: `summary.{key}` is {theirs}, the records give {ours}");
@@ -543,59 +568,38 @@ fn case_outcomes(scene: &str, method: &str, m: &Value) -> anyhow::Result<CaseOut
 /// The independent oracle's checks of the stored plans (`plan_check` of each method's
 /// results), totalled per scene and over the run, as Markdown with every violation listed;
 /// `None` when no method's plans were checked.
-pub(crate) fn plan_checks(results: &Value) -> anyhow::Result<Option<String>> {
+pub(crate) fn plan_checks(results: &Results) -> anyhow::Result<Option<String>> {
     let scenes = scenes_of(results)?;
     let mut lines = Vec::new();
     let mut violations = Vec::new();
     let mut total = CheckTotals::default();
     for s in scenes {
-        let scene = s.get("scene").and_then(Value::as_str).unwrap_or("?");
-        let methods = s
-            .get("methods")
-            .and_then(Value::as_array)
-            .with_context(|| format!("{scene}: no `methods`"))?;
+        let scene = s.scene.as_str();
         let mut totals = CheckTotals::default();
-        for (i, m) in methods.iter().enumerate() {
-            let method = m.get("method").and_then(Value::as_str).unwrap_or("?");
-            let Some(check) = m.get("plan_check").filter(|c| !c.is_null()) else { continue };
+        for (i, m) in s.methods.iter().enumerate() {
+            let method = m.method.as_str();
+            let Some(check) = &m.plan_check else { continue };
             let at = |key: &str| format!("{scene}: `methods[{i}].plan_check.{key}` ({method})");
-            let count = |key: &str| {
-                check
-                    .get(key)
-                    .and_then(Value::as_u64)
-                    .with_context(|| format!("{} missing", at(key)))
-            };
+            let count =
+                |key: &str, v: Option<u64>| v.with_context(|| format!("{} missing", at(key)));
             totals.methods += 1;
-            totals.plans += count("plans")?;
-            totals.with_regrasp += count("with_regrasp")?;
-            totals.samples += count("samples")?;
+            totals.plans += count("plans", check.plans)?;
+            totals.with_regrasp += count("with_regrasp", check.with_regrasp)?;
+            totals.samples += count("samples", check.samples)?;
             totals.seconds +=
-                num(check, "seconds").with_context(|| format!("{} missing", at("seconds")))?;
-            totals.solved += m
-                .get("summary")
-                .and_then(|x| x.get("solved"))
-                .and_then(Value::as_u64)
-                .with_context(|| format!("{scene}: `methods[{i}].summary.solved` missing"))?;
-            let ours = check
-                .get("ours")
-                .and_then(Value::as_array)
-                .with_context(|| format!("{} missing", at("ours")))?;
+                check.seconds.with_context(|| format!("{} missing", at("seconds")))?;
+            totals.solved += m.summary.solved;
+            let ours = check.ours.as_ref().with_context(|| format!("{} missing", at("ours")))?;
             totals.ours += ours.len();
             for v in ours {
-                violations
-                    .push(format!("{scene} {method} (our Panda): {}", v.as_str().unwrap_or("?")));
+                violations.push(format!("{scene} {method} (our Panda): {v}"));
             }
-            match check.get("real") {
-                None | Some(Value::Null) => totals.real_unchecked += 1,
+            match &check.real {
+                None => totals.real_unchecked += 1,
                 Some(real) => {
-                    let real =
-                        real.as_array().with_context(|| format!("{} is not a list", at("real")))?;
                     totals.real += real.len();
                     for v in real {
-                        violations.push(format!(
-                            "{scene} {method} (the real Panda's meshes): {}",
-                            v.as_str().unwrap_or("?")
-                        ));
+                        violations.push(format!("{scene} {method} (the real Panda's meshes): {v}"));
                     }
                 }
             }
@@ -622,6 +626,15 @@ pub(crate) fn plan_checks(results: &Value) -> anyhow::Result<Option<String>> {
         }
     }
     Ok(Some(md))
+}
+
+/// Every table of a record's results rendered once, to refuse one that does not render.
+pub(crate) fn check_renders(results: &Results) -> anyhow::Result<()> {
+    table1_body(results).context("Table I")?;
+    outcomes(results).context("outcomes")?;
+    plan_checks(results).context("plan checks")?;
+    table2_body(results).context("Table II")?;
+    Ok(())
 }
 
 /// Plan-check counts summed over methods (and scenes).

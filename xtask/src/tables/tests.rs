@@ -1,5 +1,10 @@
 use super::*;
 
+/// The typed results of a results value.
+fn typed(results: &Value) -> Results {
+    Results::parse(results).unwrap()
+}
+
 /// A small results value: two scenes, two methods of four cases each (three of seen objects).
 pub(crate) fn record(sr: f64, time: Option<f64>) -> Value {
     let solved = if time.is_some() { 2 } else { 0 };
@@ -32,14 +37,14 @@ pub(crate) fn record(sr: f64, time: Option<f64>) -> Value {
         })
     };
     serde_json::json!({
-        "profile": "smoke", "machine": "2 threads", "wall_seconds": 120.0,
+        "schema": 1, "profile": "smoke", "machine": "2 threads", "wall_seconds": 120.0,
         "scenes": [scene("tabletop"), scene("cabinet")],
     })
 }
 
 #[test]
 fn table1_puts_rows_in_the_papers_order_with_its_figures_beside_ours() {
-    let (md, json) = table1(&record(50.0, Some(0.02))).unwrap();
+    let (md, json) = table1(&typed(&record(50.0, Some(0.02)))).unwrap();
     let ours = md.find("| Ours |").unwrap();
     let rrt = md.find("| RRT-Connect |").unwrap();
     assert!(ours < rrt, "{md}");
@@ -53,20 +58,34 @@ fn table1_puts_rows_in_the_papers_order_with_its_figures_beside_ours() {
 
 #[test]
 fn table1_refuses_records_out_of_bounds_or_incomplete() {
-    assert!(table1(&record(101.0, Some(0.02))).is_err());
-    assert!(table1(&record(50.0, Some(-1.0))).is_err());
-    let (md, _) = table1(&record(0.0, None)).unwrap();
+    assert!(table1(&typed(&record(101.0, Some(0.02)))).is_err());
+    assert!(table1(&typed(&record(50.0, Some(-1.0)))).is_err());
+    let (md, _) = table1(&typed(&record(0.0, None))).unwrap();
     assert!(md.contains("| – [0.065 ± 0.009] |"), "no solved case: no time: {md}");
     let mut missing = record(50.0, Some(0.02));
     missing["scenes"][1]["methods"].as_array_mut().unwrap().remove(0);
-    let err = format!("{:#}", table1(&missing).unwrap_err());
+    let err = format!("{:#}", table1(&typed(&missing)).unwrap_err());
     assert!(err.contains("cabinet") && err.contains("rrt-connect"), "{err}");
-    assert!(table1(&serde_json::json!({"scenes": []})).is_err());
+    assert!(Results::parse(&serde_json::json!({"scenes": []})).is_err(), "no schema");
+    let mut empty = record(50.0, Some(0.02));
+    empty["scenes"] = serde_json::json!([]);
+    assert!(table1(&typed(&empty)).is_err());
+}
+
+#[test]
+fn results_of_a_schema_this_xtask_does_not_know_are_refused() {
+    let mut rec = record(50.0, Some(0.02));
+    rec["schema"] = 2.into();
+    let err = format!("{:#}", Results::parse(&rec).unwrap_err());
+    assert!(err.contains("`schema` is 2, this xtask reads 1"), "{err}");
+    rec.as_object_mut().unwrap().remove("schema");
+    let err = format!("{:#}", Results::parse(&rec).unwrap_err());
+    assert!(err.contains("`schema` is missing"), "{err}");
 }
 
 #[test]
 fn table2_gives_measured_hours_steps_and_seconds_per_step_beside_the_papers() {
-    let (md, json) = table2(&record(50.0, Some(0.02))).unwrap();
+    let (md, json) = table2(&typed(&record(50.0, Some(0.02)))).unwrap();
     // 288 s = 0.080 h over 3200 steps: 0.09 s a step; the paper's 1.29 h in brackets.
     assert!(
         md.contains("| Ours | 0.080 [1.29]: 3200 steps, 0.0900 s/step | 0.080 [1.38]:"),
@@ -100,21 +119,21 @@ fn table2_gives_measured_hours_steps_and_seconds_per_step_beside_the_papers() {
 fn table2_refuses_a_training_without_steps_naming_the_field() {
     let mut rec = record(50.0, Some(0.02));
     rec["scenes"][1]["training"][1]["steps"] = 0.into();
-    let err = format!("{:#}", table2(&rec).unwrap_err());
+    let err = format!("{:#}", table2(&typed(&rec)).unwrap_err());
     assert!(err.contains("cabinet") && err.contains("training[1].steps"), "{err}");
     rec["scenes"][1]["training"][1]["seconds"] = Value::Null;
-    let err = format!("{:#}", table2(&rec).unwrap_err());
+    let err = format!("{:#}", table2(&typed(&rec)).unwrap_err());
     assert!(err.contains("training[1].seconds"), "{err}");
 }
 
 #[test]
 fn outcomes_give_seen_and_unseen_sr_and_failures_by_kind_from_the_records() {
-    let md = outcomes(&record(50.0, Some(0.02))).unwrap();
+    let md = outcomes(&typed(&record(50.0, Some(0.02)))).unwrap();
     // Seen cases 0-2, two solved; the unseen case 3 failed on the time limit.
     assert!(md.contains("| Table w/ obs (3 seen / 1 unseen) |"), "{md}");
     assert!(md.contains("| Ours | 66.7 / 0.0 | 66.7 / 0.0 |"), "{md}");
     assert!(md.contains("| RRT-Connect | no-arm-motion 1, time-limit 1 |"), "{md}");
-    let md = outcomes(&record(0.0, None)).unwrap();
+    let md = outcomes(&typed(&record(0.0, None))).unwrap();
     assert!(md.contains("| Ours | no-arm-motion 3, time-limit 1 |"), "{md}");
 }
 
@@ -122,18 +141,18 @@ fn outcomes_give_seen_and_unseen_sr_and_failures_by_kind_from_the_records() {
 fn outcomes_refuse_a_summary_the_records_do_not_give() {
     let mut rec = record(50.0, Some(0.02));
     rec["scenes"][0]["methods"][1]["summary"]["success_percent"] = 75.0.into();
-    let err = format!("{:#}", outcomes(&rec).unwrap_err());
+    let err = format!("{:#}", outcomes(&typed(&rec)).unwrap_err());
     assert!(err.contains("tabletop pom-netf") && err.contains("summary.success_percent"), "{err}");
     let mut rec = record(50.0, Some(0.02));
     rec["scenes"][0]["methods"][0]["records"][2]["seen"] = Value::Null;
-    let err = format!("{:#}", outcomes(&rec).unwrap_err());
+    let err = format!("{:#}", outcomes(&typed(&rec)).unwrap_err());
     assert!(err.contains("records[2].seen"), "{err}");
 }
 
 #[test]
 fn plan_checks_total_per_scene_and_list_violations() {
     let mut rec = record(50.0, Some(0.02));
-    assert_eq!(plan_checks(&rec).unwrap(), None, "no method checked");
+    assert_eq!(plan_checks(&typed(&rec)).unwrap(), None, "no method checked");
     let check = |plans: u64, ours: Vec<&str>, real: Option<Vec<&str>>| {
         serde_json::json!({
             "plans": plans, "with_regrasp": 1, "samples": 100, "ours": ours, "real": real,
@@ -143,7 +162,7 @@ fn plan_checks_total_per_scene_and_list_violations() {
     rec["scenes"][0]["methods"][0]["plan_check"] = check(2, vec![], Some(vec![]));
     rec["scenes"][0]["methods"][1]["plan_check"] = check(2, vec!["3: too close"], Some(vec![]));
     rec["scenes"][1]["methods"][1]["plan_check"] = check(2, vec![], None);
-    let md = plan_checks(&rec).unwrap().unwrap();
+    let md = plan_checks(&typed(&rec)).unwrap().unwrap();
     assert!(
         md.contains(
             "- tabletop: 4 plans of 4 solved cases (2 with a regrasp), 200 configurations with \
@@ -155,6 +174,6 @@ fn plan_checks_total_per_scene_and_list_violations() {
     assert!(md.contains("- all scenes: 6 plans of 6 solved cases"), "{md}");
     assert!(md.contains("- tabletop pom-netf (our Panda): 3: too close"), "{md}");
     rec["scenes"][1]["methods"][1]["plan_check"]["samples"] = Value::Null;
-    let err = format!("{:#}", plan_checks(&rec).unwrap_err());
+    let err = format!("{:#}", plan_checks(&typed(&rec)).unwrap_err());
     assert!(err.contains("cabinet") && err.contains("methods[1].plan_check.samples"), "{err}");
 }
