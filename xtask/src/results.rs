@@ -1,6 +1,7 @@
 //! The parts of a `pomnetf-bench` `results.json` (its `Results`, SPEC.md §8, docs/formats.md)
 //! that xtask reads, typed: [`Results::parse`] refuses a schema this xtask does not know.
-//! Fields the tables check themselves (to name the one at fault) are `Option`s.
+//! Fields the tables check themselves (to name the one at fault) are `Option`s (`None` when
+//! missing).
 
 use anyhow::{Context, bail};
 use serde::{Deserialize, Serialize};
@@ -31,18 +32,14 @@ pub(crate) struct SceneResults {
     #[serde(default)]
     pub(crate) cases: u64,
     /// The training of each field method's field.
-    #[serde(default)]
     pub(crate) training: Option<Vec<TrainingRecord>>,
     /// The methods' results.
     pub(crate) methods: Vec<MethodResults>,
     /// Mean straight-line distance between the cases' ends, m.
-    #[serde(default)]
     pub(crate) straight_distance_mean_m: Option<f64>,
     /// Mean shortest solved Length, m.
-    #[serde(default)]
     pub(crate) shortest_length_mean_m: Option<f64>,
     /// Cases turning the object 90 degrees or more.
-    #[serde(default)]
     pub(crate) turned_cases: Option<u64>,
 }
 
@@ -50,13 +47,10 @@ pub(crate) struct SceneResults {
 #[derive(Debug, Clone, Deserialize)]
 pub(crate) struct TrainingRecord {
     /// The field method.
-    #[serde(default)]
     pub(crate) method: Option<String>,
     /// Training wall seconds.
-    #[serde(default)]
     pub(crate) seconds: Option<f64>,
     /// Optimizer steps.
-    #[serde(default)]
     pub(crate) steps: Option<u64>,
 }
 
@@ -68,10 +62,8 @@ pub(crate) struct MethodResults {
     /// The summary.
     pub(crate) summary: Summary,
     /// One record per case.
-    #[serde(default)]
     pub(crate) records: Option<Vec<CaseRecord>>,
     /// The oracle's check of the stored plans.
-    #[serde(default)]
     pub(crate) plan_check: Option<PlanCheck>,
 }
 
@@ -112,13 +104,10 @@ pub(crate) struct Summary {
 #[derive(Debug, Clone, Deserialize)]
 pub(crate) struct CaseRecord {
     /// Whether its object is a seen one.
-    #[serde(default)]
     pub(crate) seen: Option<bool>,
     /// Whether its plan passed the validator.
-    #[serde(default)]
     pub(crate) solved: Option<bool>,
     /// The failure's kind.
-    #[serde(default)]
     pub(crate) failure: Option<String>,
 }
 
@@ -126,22 +115,16 @@ pub(crate) struct CaseRecord {
 #[derive(Debug, Clone, Deserialize)]
 pub(crate) struct PlanCheck {
     /// Plans checked.
-    #[serde(default)]
     pub(crate) plans: Option<u64>,
     /// Of which with a regrasp.
-    #[serde(default)]
     pub(crate) with_regrasp: Option<u64>,
     /// Configurations checked.
-    #[serde(default)]
     pub(crate) samples: Option<u64>,
     /// Seconds.
-    #[serde(default)]
     pub(crate) seconds: Option<f64>,
     /// Violations with our Panda.
-    #[serde(default)]
     pub(crate) ours: Option<Vec<String>>,
     /// Violations with the real Panda's meshes (`None`: not checked with them).
-    #[serde(default)]
     pub(crate) real: Option<Vec<String>>,
 }
 

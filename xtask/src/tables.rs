@@ -32,63 +32,47 @@ const fn cell(time: f64, time_std: f64, length: f64, length_std: f64, sr: f64) -
 }
 
 /// The paper's rows, one per method of its Table I: our method name (pomnetf-bench's
-/// `Method::name`, as the records name it), the paper's row title, its Table I cells (columns
-/// as [`SCENES`]) and, for a field method, its Table II hours. The rows of our tables are the
-/// methods of the record, in this order (others after, under their own names).
-pub(crate) const PAPER: [PaperRow; 5] = [
-    PaperRow {
-        method: "pom-netf",
-        title: "Ours",
-        table1: [
-            cell(0.065, 0.009, 1.153, 0.121, 98.8),
-            cell(0.065, 0.053, 1.704, 1.683, 94.4),
-            cell(0.048, 0.014, 0.819, 0.227, 98.8),
-        ],
-        hours: Some([1.29, 1.33, 1.38]),
-    },
-    PaperRow {
-        method: "p-ntfields",
-        title: "P-NTFields",
-        table1: [
-            cell(0.066, 0.008, 1.144, 0.115, 98.4),
-            cell(0.067, 0.024, 1.789, 1.712, 94.2),
-            cell(0.052, 0.015, 0.831, 0.227, 99.2),
-        ],
-        hours: Some([2.73, 2.59, 2.96]),
-    },
-    PaperRow {
-        method: "ntfields",
-        title: "NTFields",
-        table1: [
-            cell(0.074, 0.012, 1.196, 0.124, 96.8),
-            cell(0.074, 0.095, 1.811, 2.046, 87.6),
-            cell(0.062, 0.018, 0.913, 0.308, 99.2),
-        ],
-        hours: Some([1.30, 1.31, 1.34]),
-    },
-    PaperRow {
-        method: "rrt-connect",
-        title: "RRT-Connect",
-        table1: [
-            cell(0.340, 0.720, 2.961, 1.813, 98.4),
-            cell(0.821, 3.121, 3.537, 3.213, 92.0),
-            cell(0.153, 0.170, 1.420, 0.408, 97.2),
-        ],
-        hours: None,
-    },
-    PaperRow {
-        method: "jist",
-        title: "JIST-Based",
-        table1: [
-            cell(0.530, 0.944, 3.360, 1.945, 100.0),
-            cell(1.206, 4.186, 3.819, 3.452, 97.2),
-            cell(0.235, 2.947, 1.503, 0.546, 100.0),
-        ],
-        hours: None,
-    },
+/// `Method::name`, as the records name it), the paper's row title and, for a field method, its
+/// Table II training hours (columns as [`SCENES`]). The rows of our tables are the methods of
+/// the record, in this order (others after, under their own names).
+pub(crate) const PAPER_ROWS: [(&str, &str, Option<[f64; 3]>); 5] = [
+    ("pom-netf", "Ours", Some([1.29, 1.33, 1.38])),
+    ("p-ntfields", "P-NTFields", Some([2.73, 2.59, 2.96])),
+    ("ntfields", "NTFields", Some([1.30, 1.31, 1.34])),
+    ("rrt-connect", "RRT-Connect", None),
+    ("jist", "JIST-Based", None),
 ];
 
-/// A row of the paper's tables.
+/// The paper's Table I, rows as [`PAPER_ROWS`], columns as [`SCENES`].
+pub(crate) const PAPER_TABLE1: [[PaperCell; 3]; 5] = [
+    [
+        cell(0.065, 0.009, 1.153, 0.121, 98.8),
+        cell(0.065, 0.053, 1.704, 1.683, 94.4),
+        cell(0.048, 0.014, 0.819, 0.227, 98.8),
+    ],
+    [
+        cell(0.066, 0.008, 1.144, 0.115, 98.4),
+        cell(0.067, 0.024, 1.789, 1.712, 94.2),
+        cell(0.052, 0.015, 0.831, 0.227, 99.2),
+    ],
+    [
+        cell(0.074, 0.012, 1.196, 0.124, 96.8),
+        cell(0.074, 0.095, 1.811, 2.046, 87.6),
+        cell(0.062, 0.018, 0.913, 0.308, 99.2),
+    ],
+    [
+        cell(0.340, 0.720, 2.961, 1.813, 98.4),
+        cell(0.821, 3.121, 3.537, 3.213, 92.0),
+        cell(0.153, 0.170, 1.420, 0.408, 97.2),
+    ],
+    [
+        cell(0.530, 0.944, 3.360, 1.945, 100.0),
+        cell(1.206, 4.186, 3.819, 3.452, 97.2),
+        cell(0.235, 2.947, 1.503, 0.546, 100.0),
+    ],
+];
+
+/// A row of the paper's tables ([`PAPER_ROWS`] and [`PAPER_TABLE1`] together).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct PaperRow {
     /// Our name of the method.
@@ -101,13 +85,23 @@ pub(crate) struct PaperRow {
     pub(crate) hours: Option<[f64; 3]>,
 }
 
+/// The paper's rows, in its order.
+fn paper_rows() -> impl Iterator<Item = PaperRow> {
+    PAPER_ROWS.iter().zip(PAPER_TABLE1).map(|(&(method, title, hours), table1)| PaperRow {
+        method,
+        title,
+        table1,
+        hours,
+    })
+}
+
 fn scene_index(name: &str) -> Option<usize> {
     SCENES.iter().position(|(s, _)| *s == name)
 }
 
 /// The paper's row of a method, if any.
-fn paper_row(name: &str) -> Option<&'static PaperRow> {
-    PAPER.iter().find(|r| r.method == name)
+fn paper_row(name: &str) -> Option<PaperRow> {
+    paper_rows().find(|r| r.method == name)
 }
 
 /// A method's row title: the paper's, else its own name.
@@ -136,7 +130,7 @@ fn in_paper_order<'a>(names: impl Iterator<Item = &'a str>) -> Vec<String> {
             methods.push(name.to_string());
         }
     }
-    methods.sort_by_key(|m| PAPER.iter().position(|r| r.method == m).unwrap_or(usize::MAX));
+    methods.sort_by_key(|m| PAPER_ROWS.iter().position(|r| r.0 == m).unwrap_or(usize::MAX));
     methods
 }
 
@@ -303,7 +297,7 @@ pub(crate) fn table2_body(results: &Results) -> anyhow::Result<(String, Value)> 
         rule.push_str("---|");
     }
     writeln!(md, "{header}\n{rule}").ok();
-    let fields: Vec<&PaperRow> = PAPER.iter().filter(|r| r.hours.is_some()).collect();
+    let fields: Vec<PaperRow> = paper_rows().filter(|r| r.hours.is_some()).collect();
     // Per scene, the training of each field method (in the paper's order).
     let mut trainings: Vec<Vec<Option<Training>>> = Vec::new();
     for s in scenes {

@@ -17,8 +17,8 @@ use pomnetf_geometry::math::{Isometry3, Point3, Real, Vector3};
 use pomnetf_kinematics::grasp::{Grasp, Gripper};
 
 use crate::render::{
-    Drawing, FONT, LEGEND_W, Layout, MARGIN, P2, PANEL_TITLE_H, TITLE_H, View, WIDTH, darker,
-    view_chart, write_picture,
+    self, Drawing, FONT, LEGEND_W, Layout, P2, TITLE_H, View, WIDTH, darker, view_chart,
+    write_picture,
 };
 
 /// How far the views reach beyond the object and the hands, meters.
@@ -190,12 +190,11 @@ impl Picture<'_> {
     where
         DB::ErrorType: 'static,
     {
-        const ROW: i32 = 24;
-        const X: i32 = 8;
-        const TEXT_X: i32 = 44;
-        let (_, h) = area.dim_in_pixel();
-        let text = TextStyle::from((FONT, 14).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
-        let mut y = PANEL_TITLE_H as i32 + MARGIN as i32 + ROW / 2;
+        const ROW: i32 = render::LEGEND_ROW;
+        const X: i32 = render::LEGEND_SWATCH_X;
+        const TEXT_X: i32 = render::LEGEND_TEXT_X;
+        let text = render::legend_text();
+        let mut y = render::LEGEND_FIRST_Y;
         area.draw(&Rectangle::new([(X, y - 7), (X + 28, y + 7)], OBJECT_COLOR.filled()))?;
         area.draw_text("object surface", &text, (TEXT_X, y))?;
         y += ROW;
@@ -234,11 +233,7 @@ impl Picture<'_> {
             }
             None => area.draw_text("no grasps found", &text, (X, y))?,
         }
-        let note = TextStyle::from((FONT, 13).into_font())
-            .color(&RGBColor(90, 90, 90))
-            .pos(Pos::new(HPos::Left, VPos::Center));
-        area.draw_text(&format!("orthographic, 1 m = {scale:.0} px"), &note, (X, h as i32 - ROW))?;
-        Ok(())
+        render::draw_scale_note(area, scale)
     }
 }
 

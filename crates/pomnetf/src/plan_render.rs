@@ -20,16 +20,13 @@ use clap::Args;
 use clap::builder::RangedU64ValueParser;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use pomnetf_geometry::math::{Isometry3, Point3, Real, Vector3};
 use pomnetf_geometry::{Object, Pose, Scene};
 use pomnetf_kinematics::{LoadOptions, Robot, fk_into};
 use pomnetf_plan::{PLAN_SCHEMA, Plan, PlanOutcome};
 use serde_json::{Value, json};
 
-use crate::render::{
-    self, Drawing, FONT, Layout, MARGIN, Outline, Owner, P2, PANEL_TITLE_H, Piece, Swatch, View,
-};
+use crate::render::{self, Drawing, FONT, Layout, Outline, Owner, P2, Piece, Swatch, View};
 use crate::{Collision, load_object, load_scene};
 
 /// `pomnetf render plan`.
@@ -382,14 +379,8 @@ impl<'a> PlanPicture<'a> {
     where
         DB::ErrorType: 'static,
     {
-        const ROW: i32 = 24;
-        const SWATCH_X: i32 = 8;
-        const TEXT_X: i32 = 44;
-        let (_, h) = area.dim_in_pixel();
-        let text = TextStyle::from((FONT, 14).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
         let mut rows = render::scene_legend_rows(self.scene);
-        let first_y = PANEL_TITLE_H as i32 + MARGIN as i32 + ROW / 2;
-        let max_rows = ((h as i32 - 2 * ROW - first_y) / ROW).max(0) as usize;
+        let max_rows = render::legend_capacity(area);
         let tail_rows = 4;
         let segment_rows = max_rows.saturating_sub(rows.len() + tail_rows);
         let segments = &self.plan.segments;
@@ -411,17 +402,7 @@ impl<'a> PlanPicture<'a> {
         ));
         rows.push((Swatch::Dot(dark), format!("arm at {} configurations", self.arms.len())));
         rows.push((Swatch::None, "(lighter: earlier)".to_string()));
-        for (i, (swatch, label)) in rows.iter().enumerate() {
-            let y = first_y + i as i32 * ROW;
-            render::draw_swatch(area, *swatch, (SWATCH_X, y))?;
-            area.draw_text(label, &text, (TEXT_X, y))?;
-        }
-        let note = TextStyle::from((FONT, 13).into_font())
-            .color(&RGBColor(90, 90, 90))
-            .pos(Pos::new(HPos::Left, VPos::Center));
-        let scale_note = format!("orthographic, 1 m = {scale:.0} px");
-        area.draw_text(&scale_note, &note, (SWATCH_X, h as i32 - ROW))?;
-        Ok(())
+        render::draw_legend_rows(area, &rows, scale)
     }
 }
 
