@@ -32,6 +32,8 @@ use std::process::{Command, ExitCode, Stdio};
 use anyhow::{Context, bail};
 
 mod bench_check;
+mod outcomes;
+mod paper;
 mod readme;
 mod record;
 mod results;

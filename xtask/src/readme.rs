@@ -13,7 +13,7 @@ use anyhow::{Context, bail};
 
 use crate::record::{self, Record};
 use crate::results::Results;
-use crate::tables;
+use crate::{outcomes, tables};
 
 /// The line before the rendered results in README.md.
 pub(crate) const BEGIN: &str = "<!-- results:begin -->";
@@ -90,9 +90,9 @@ pub(crate) fn render_record(path: &Path, rec: &Record) -> anyhow::Result<String>
     let (table1, _) = tables::table1_body(results).context("Table I")?;
     md.push_str(&table1);
     md.push_str("\n#### Outcomes by object and failure\n\n");
-    md.push_str(&tables::outcomes(results).context("outcomes")?);
+    md.push_str(&outcomes::outcomes(results).context("outcomes")?);
     md.push_str("\n#### Plan checks\n\n");
-    match tables::plan_checks(results).context("plan checks")? {
+    match outcomes::plan_checks(results).context("plan checks")? {
         Some(checks) => md.push_str(&checks),
         None => md.push_str("The run did not check its plans with the oracle (`--check-plans`).\n"),
     }

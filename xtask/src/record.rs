@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::results::Results;
-use crate::tables;
+use crate::{outcomes, tables};
 
 /// The version of the record format.
 pub(crate) const RECORD_SCHEMA: u32 = 1;
@@ -159,7 +159,15 @@ pub(crate) fn check(record: &Record) -> anyhow::Result<()> {
     if wall != record.wall_seconds {
         bail!("`wall_seconds` is {} but `results.wall_seconds` is {wall:?}", record.wall_seconds);
     }
-    tables::check_renders(&results).context("`results`")
+    // It renders: every table README.md shows.
+    let renders = || -> anyhow::Result<()> {
+        tables::table1_body(&results).context("Table I")?;
+        outcomes::outcomes(&results).context("outcomes")?;
+        outcomes::plan_checks(&results).context("plan checks")?;
+        tables::table2_body(&results).context("Table II")?;
+        Ok(())
+    };
+    renders().context("`results`")
 }
 
 /// Reads and checks a record.

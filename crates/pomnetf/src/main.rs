@@ -1,28 +1,24 @@
 //! `pomnetf`: the command-line program. Each command prints JSON on stdout and, on failure, one
 //! clear error on stderr with a non-zero exit code.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Instant;
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use clap::{Parser, Subcommand};
-use pomnetf_geometry::dataset::{self, DatasetConfig};
-use pomnetf_geometry::object::{Split, builtin_objects};
-use pomnetf_geometry::sample::PairSamplerConfig;
-use pomnetf_geometry::speed::speed_batch;
-use pomnetf_geometry::{AlwaysReachable, CollisionModel, Object, Pose, Scene, SpeedSample};
 use serde_json::{Value, json};
 
 /// mimalloc: candle allocates fresh buffers per op; this cut a full-size training step by 14%.
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
+mod data_cmd;
 mod field_cmd;
 mod field_eval;
 mod field_render;
 mod grasp_cmd;
 mod grasp_render;
+mod inputs;
 mod kin_cmd;
 mod object_cmd;
 mod plan_cmd;
@@ -32,6 +28,8 @@ mod render;
 mod replay_cmd;
 mod report;
 mod rest_cmd;
+
+pub(crate) use inputs::{Collision, load_object, load_objects, load_scene, parse_pose, read_poses};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -153,17 +151,6 @@ enum Command {
         #[command(subcommand)]
         command: object_cmd::ObjectCommand,
     },
-}
-
-/// How a mesh file becomes collision geometry.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum Collision {
-    /// One convex hull (fast; fills concavities).
-    Hull,
-    /// The convex pieces in `convex/<file name>` beside the mesh (as in ../shared/assets/ycb).
-    Pieces,
-    /// A V-HACD decomposition computed on load (slow).
-    Vhacd,
 }
 
 /// The loss variants of `pomnetf train`.
@@ -289,10 +276,19 @@ fn run(command: Command) -> anyhow::Result<Value> {
             plan_render::run_render_plan(&args)
         }
         Command::Speed { scene, object, poses, collision } => {
-            speed(&scene, &object, &poses, collision)
+            data_cmd::speed(&scene, &object, &poses, collision)
         }
         Command::GenData { scene, objects, tuples, seed, sampler, out, collision, reach } => {
-            gen_data(&scene, &objects, tuples, seed, sampler.as_deref(), &out, collision, &reach)
+            data_cmd::gen_data(
+                &scene,
+                &objects,
+                tuples,
+                seed,
+                sampler.as_deref(),
+                &out,
+                collision,
+                &reach,
+            )
         }
         Command::Render {
             command: RenderCommand::Field { checkpoint, object, scene, goal, slice, cells, out },
@@ -370,201 +366,4 @@ fn run(command: Command) -> anyhow::Result<Value> {
             )
         }
     }
-}
-
-fn load_scene(name_or_path: &str) -> anyhow::Result<Scene> {
-    Ok(Scene::resolve(name_or_path)?)
-}
-
-/// A built-in object name, or a mesh file with the chosen collision geometry.
-fn load_object(name_or_path: &str, collision: Collision) -> anyhow::Result<Object> {
-    let path = Path::new(name_or_path);
-    if collision == Collision::Hull || path.extension().is_none() {
-        return Ok(Object::resolve(name_or_path)?);
-    }
-    Ok(Object::from_mesh_file(path, &collision_model(path, collision)?)?)
-}
-
-fn collision_model(mesh: &Path, collision: Collision) -> anyhow::Result<CollisionModel> {
-    Ok(match collision {
-        Collision::Hull => CollisionModel::ConvexHull,
-        Collision::Vhacd => CollisionModel::Vhacd,
-        Collision::Pieces => {
-            let file_name =
-                mesh.file_name().with_context(|| format!("{}: not a file", mesh.display()))?;
-            let pieces = mesh.parent().unwrap_or(Path::new(".")).join("convex").join(file_name);
-            if !pieces.exists() {
-                bail!(
-                    "{}: --collision pieces needs the convex pieces in {}, which does not exist",
-                    mesh.display(),
-                    pieces.display()
-                );
-            }
-            CollisionModel::ConvexPieces(pieces)
-        }
-    })
-}
-
-/// A pose written `x,y,z,roll,pitch,yaw`.
-fn parse_pose(text: &str) -> anyhow::Result<Pose> {
-    let values: Vec<f64> = text
-        .split(',')
-        .map(|v| v.trim().parse::<f64>().with_context(|| format!("`{v}` is not a number")))
-        .collect::<anyhow::Result<_>>()?;
-    let Ok(a) = <[f64; 6]>::try_from(values.as_slice()) else {
-        bail!("`{text}`: expected x,y,z,roll,pitch,yaw (6 numbers)");
-    };
-    let pose = Pose { x: a[0], y: a[1], z: a[2], roll: a[3], pitch: a[4], yaw: a[5] };
-    pomnetf_geometry::error::check_poses_finite(&[pose])?;
-    Ok(pose.wrapped())
-}
-
-/// Reads a JSON list of poses. Coordinates are numbers; the strings "NaN", "inf" and "-inf" are
-/// read too, so that a non-finite value gets a clear error naming the pose and coordinate.
-fn read_poses(path: &Path) -> anyhow::Result<Vec<Pose>> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
-    let value: Value = serde_json::from_str(&text)
-        .with_context(|| format!("{}: not valid JSON", path.display()))?;
-    let Value::Array(items) = value else {
-        bail!("{}: expected a list of [x, y, z, roll, pitch, yaw]", path.display());
-    };
-    let mut res = Vec::with_capacity(items.len());
-    for (i, item) in items.iter().enumerate() {
-        let coords = item.as_array().filter(|a| a.len() == 6).with_context(|| {
-            format!(
-                "{}: pose {i}: expected [x, y, z, roll, pitch, yaw], got {item}",
-                path.display()
-            )
-        })?;
-        let mut a = [0.0; 6];
-        for (k, c) in coords.iter().enumerate() {
-            a[k] = match c {
-                Value::Number(n) => n.as_f64(),
-                Value::String(s) => s.trim().parse::<f64>().ok(),
-                _ => None,
-            }
-            .with_context(|| {
-                format!("{}: pose {i}: coordinate {k} = {c} is not a number", path.display())
-            })?;
-        }
-        res.push(Pose { x: a[0], y: a[1], z: a[2], roll: a[3], pitch: a[4], yaw: a[5] });
-    }
-    pomnetf_geometry::error::check_poses_finite(&res)
-        .with_context(|| format!("{}", path.display()))?;
-    Ok(res.into_iter().map(Pose::wrapped).collect())
-}
-
-fn speed(
-    scene: &str,
-    object: &str,
-    poses_path: &Path,
-    collision: Collision,
-) -> anyhow::Result<Value> {
-    let scene = load_scene(scene)?;
-    let object = load_object(object, collision)?;
-    let poses = read_poses(poses_path)?;
-    let mut out = vec![SpeedSample::default(); poses.len()];
-    let mut scratch = Vec::new();
-    speed_batch(&scene, &object, &AlwaysReachable, &poses, &mut out, &mut scratch);
-    let results: Vec<Value> = poses
-        .iter()
-        .zip(&out)
-        .map(|(p, s)| {
-            json!({
-                "pose": p.to_array(),
-                "distance": report::finite_or_null(s.distance),
-                "reach": s.reach,
-                "speed": s.speed,
-                "valid": s.is_valid(),
-            })
-        })
-        .collect();
-    Ok(json!({
-        "scene": scene.name,
-        "object": object.name,
-        "reachability": "always",
-        "speed_constants": { "d_min": scene.speed.d_min, "d_max": scene.speed.d_max, "s_const": scene.speed.s_const },
-        "results": results,
-    }))
-}
-
-/// The objects named by `--objects`: a split, a comma-separated list, a mesh folder or file.
-fn load_objects(spec: &str, collision: Collision) -> anyhow::Result<Vec<Object>> {
-    let res = match spec {
-        "all" => builtin_objects(None)?,
-        "seen" => builtin_objects(Some(Split::Seen))?,
-        "unseen" => builtin_objects(Some(Split::Unseen))?,
-        _ if Path::new(spec).is_dir() => {
-            let mut files: Vec<PathBuf> = std::fs::read_dir(spec)
-                .with_context(|| spec.to_string())?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| {
-                    p.extension().and_then(|e| e.to_str()).is_some_and(|e| {
-                        e.eq_ignore_ascii_case("obj") || e.eq_ignore_ascii_case("stl")
-                    })
-                })
-                .collect();
-            files.sort();
-            if files.is_empty() {
-                bail!("{spec}: the folder holds no .obj or .stl mesh");
-            }
-            let mut res = Vec::with_capacity(files.len());
-            for f in &files {
-                res.push(Object::from_mesh_file(f, &collision_model(f, collision)?)?);
-            }
-            res
-        }
-        _ => spec
-            .split(',')
-            .map(|name| load_object(name.trim(), collision))
-            .collect::<anyhow::Result<_>>()?,
-    };
-    if res.is_empty() {
-        bail!("--objects {spec}: no objects selected");
-    }
-    Ok(res)
-}
-
-#[allow(clippy::too_many_arguments, reason = "one argument per flag of `pomnetf gen-data`")]
-fn gen_data(
-    scene: &str,
-    objects: &str,
-    tuples: usize,
-    seed: u64,
-    sampler: Option<&Path>,
-    out: &Path,
-    collision: Collision,
-    reach: &kin_cmd::DataReachArgs,
-) -> anyhow::Result<Value> {
-    if tuples == 0 {
-        bail!("--tuples must be at least 1");
-    }
-    let scene = load_scene(scene)?;
-    let objects = load_objects(objects, collision)?;
-    let sampler = match sampler {
-        Some(path) => {
-            let text =
-                std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
-            toml::from_str::<PairSamplerConfig>(&text)
-                .with_context(|| format!("{}: not a pair sampler config", path.display()))?
-        }
-        None => PairSamplerConfig::default(),
-    };
-    let cfg = DatasetConfig { tuples_per_object: tuples, seed, sampler };
-    let reach = reach.load(&scene)?;
-    let started = Instant::now();
-    let data = dataset::generate(&scene, &objects, reach.as_ref(), &cfg, true);
-    let generate_s = started.elapsed().as_secs_f64();
-    dataset::write(out, &data)?;
-    Ok(json!({
-        "out": out.display().to_string(),
-        "scene": scene.name,
-        "objects": objects.iter().map(|o| o.name.clone()).collect::<Vec<_>>(),
-        "tuples": data.len(),
-        "reachability": data.header.reachability,
-        "valid_start_fraction": data.header.valid_start_fraction,
-        "valid_goal_fraction": data.header.valid_goal_fraction,
-        "generate_seconds": generate_s,
-        "tuples_per_second": data.len() as f64 / generate_s.max(1e-9),
-    }))
 }
