@@ -119,8 +119,8 @@ pub fn check_checkpoint(
     {
         let holds = Method::of_variant(meta.variant).name();
         bail!(
-            "{}: the checkpoint {} holds a `{holds}` field (field.toml variant); use {holds} or \
-             another checkpoint",
+            "--planner {}: the checkpoint {} holds a `{holds}` field (field.toml variant); use \
+             --planner {holds} or another checkpoint",
             method.name(),
             dir.display(),
         );

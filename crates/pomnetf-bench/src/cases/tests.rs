@@ -238,11 +238,9 @@ fn every_rest_of_every_built_in_object_passes_the_oracle() {
 /// convex, body) lies far from their hull's.
 #[test]
 fn every_rest_of_the_ycb_meshes_passes_the_oracle() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/ycb");
-    if !dir.join("DETAILS.tsv").exists() {
-        eprintln!("SKIPPED: {} not found; this test needs ../shared", dir.display());
-        return;
-    }
+    let test = "every_rest_of_the_ycb_meshes_passes_the_oracle";
+    let Some(details) = pomnetf_testkit::shared("assets/ycb/DETAILS.tsv", test) else { return };
+    let dir = details.parent().unwrap().to_path_buf();
     let mut paths: Vec<std::path::PathBuf> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())

@@ -15,19 +15,7 @@ fn numbers(value: &Value) -> Vec<f64> {
 
 /// `../shared/assets/robots/panda/panda.urdf`, or `None` after a loud SKIP line.
 fn real_panda(test: &str) -> Option<PathBuf> {
-    let path = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/assets/robots/panda/panda.urdf"
-    ));
-    if path.exists() {
-        Some(path)
-    } else {
-        eprintln!(
-            "SKIP {test}: {} not found; it needs ../shared beside the repository",
-            path.display()
-        );
-        None
-    }
+    pomnetf_testkit::shared("assets/robots/panda/panda.urdf", test)
 }
 
 #[test]
@@ -190,19 +178,7 @@ fn reach_reports_the_share_and_caches_the_map() {
     let scene = write(
         dir.path(),
         "scene.toml",
-        r#"
-schema = 1
-name = "open"
-[workspace]
-min = [0.3, -0.1, 0.1]
-max = [0.5, 0.1, 0.3]
-[robot]
-base_xyz = [0.0, 0.0, 0.0]
-[speed]
-d_min = 0.005
-d_max = 0.05
-s_const = 1.0
-"#,
+        &pomnetf_testkit::scene_toml("open", [0.3, -0.1, 0.1], [0.5, 0.1, 0.3], ""),
     );
     let cache = dir.path().join("cache");
     let args = [

@@ -54,29 +54,16 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
     path.to_str().unwrap().to_string()
 }
 
-const SCENE: &str = r#"
-schema = 1
-name = "one_box"
-[workspace]
-min = [0.0, 0.0, 0.0]
-max = [1.0, 1.0, 1.0]
-[robot]
-base_xyz = [0.0, 0.0, 0.0]
-[speed]
-d_min = 0.005
-d_max = 0.05
-s_const = 1.0
-[[obstacles]]
-name = "block"
-kind = "box"
-size = [0.2, 0.2, 0.2]
-xyz = [0.5, 0.5, 0.5]
-"#;
+/// A unit workspace with one 0.2 m box in its middle.
+fn one_box() -> String {
+    let block = pomnetf_testkit::box_obstacle("block", [0.2; 3], [0.5; 3], "");
+    pomnetf_testkit::scene_toml("one_box", [0.0; 3], [1.0; 3], &block)
+}
 
 #[test]
 fn speed_reports_distance_and_speed_per_pose() {
     let dir = tempfile::tempdir().unwrap();
-    let scene = write(dir.path(), "scene.toml", SCENE);
+    let scene = write(dir.path(), "scene.toml", &one_box());
     let poses = write(
         dir.path(),
         "poses.json",
@@ -120,12 +107,12 @@ fn nan_in_a_pose_is_refused() {
 #[test]
 fn broken_scenes_name_file_and_field() {
     let dir = tempfile::tempdir().unwrap();
-    let unknown = write(dir.path(), "unknown.toml", &SCENE.replace("d_min", "dmin"));
+    let unknown = write(dir.path(), "unknown.toml", &one_box().replace("d_min", "dmin"));
     check_error(&["scene", "show", "--scene", &unknown], &["unknown.toml", "dmin"]);
     let negative = write(
         dir.path(),
         "negative.toml",
-        &SCENE.replace("size = [0.2, 0.2, 0.2]", "size = [0.2, -0.3, 0.2]"),
+        &one_box().replace("size = [0.2, 0.2, 0.2]", "size = [0.2, -0.3, 0.2]"),
     );
     check_error(
         &["scene", "show", "--scene", &negative],
@@ -134,7 +121,7 @@ fn broken_scenes_name_file_and_field() {
     let mesh = write(
         dir.path(),
         "mesh.toml",
-        &SCENE.replace(
+        &one_box().replace(
             "kind = \"box\"\nsize = [0.2, 0.2, 0.2]",
             "kind = \"mesh\"\npath = \"missing.stl\"",
         ),
@@ -261,19 +248,19 @@ fn render_scene_writes_a_png_and_an_svg() {
 
 #[test]
 fn mesh_collision_models() {
-    // Needs ../shared (the YCB meshes and their convex pieces); skips loudly without it.
-    let ycb = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/ycb");
-    if !ycb.join("025_mug.obj").exists() {
-        eprintln!("SKIPPED: {} not found; this test needs ../shared", ycb.display());
+    // Needs ../shared (the YCB meshes and their convex pieces).
+    let Some(mug) = pomnetf_testkit::shared("assets/ycb/025_mug.obj", "mesh_collision_models")
+    else {
         return;
-    }
+    };
+    let ycb = mug.parent().unwrap().to_path_buf();
     let dir = tempfile::tempdir().unwrap();
     // Inside the mug's opening: the hull fills it, the convex pieces leave it free.
     let poses = write(dir.path(), "poses.json", "[[0.5, 0.0, 0.3, 0, 0, 0]]");
     let scene = write(
         dir.path(),
         "pin.toml",
-        &SCENE.replace(
+        &one_box().replace(
             "size = [0.2, 0.2, 0.2]\nxyz = [0.5, 0.5, 0.5]",
             "size = [0.01, 0.01, 0.01]\nxyz = [0.5, 0.0, 0.33]",
         ),

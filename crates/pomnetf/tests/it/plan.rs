@@ -32,20 +32,17 @@ fn plan_with_a_tiny_field_writes_the_plan_or_says_why_not() {
     assert_eq!(summary["planner"], "pom-netf");
     assert_eq!(summary["object_seen_in_training"], true);
     assert!(summary["stats"]["timings"]["total_s"].as_f64().unwrap() > 0.0);
-    // Ten training steps make a field of unknown shape: either outcome is a clean record.
-    if summary["solved"] == true {
-        let plan: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
-        assert_eq!(plan["schema"], 1);
-        assert_eq!(plan["start"], serde_json::json!([0.35, 0.18, 0.1, 0.0, 0.0, 0.0]));
-        assert_eq!(summary["segments"], plan["segments"].as_array().unwrap().len());
-        assert!(plan["stats"]["validation"].is_object());
-        let cfg = pomnetf_oracle::OracleConfig::default();
-        oracle("pom-netf", &std::fs::read_to_string(&out).unwrap(), &cfg);
-    } else {
-        assert!(summary["reason"]["kind"].is_string(), "{summary}");
-        assert!(!out.exists(), "no plan, no file");
-    }
+    // Ten training steps of a seeded trainer make the same field every time, and this query's
+    // plan with it is solved: the plan is written, and the oracle passes it.
+    assert_eq!(summary["solved"], true, "{summary}");
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(plan["schema"], 1);
+    assert_eq!(plan["start"], serde_json::json!([0.35, 0.18, 0.1, 0.0, 0.0, 0.0]));
+    assert_eq!(summary["segments"], plan["segments"].as_array().unwrap().len());
+    assert!(plan["stats"]["validation"].is_object());
+    let cfg = pomnetf_oracle::OracleConfig::default();
+    oracle("pom-netf", &std::fs::read_to_string(&out).unwrap(), &cfg);
     // Broken input: clear errors.
     check_error(
         &[&base[..], &["--start", "0.5,0,0.15,0,0,0", "--goal", "0.65,0.18,0.1,0,0,0"]].concat(),
