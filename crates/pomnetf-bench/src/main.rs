@@ -108,6 +108,6 @@ fn run_cli(cli: &Cli) -> anyhow::Result<PathBuf> {
         train_only: cli.train_only,
         check_plans: cli.check_plans,
     };
-    run(&opts, &Bars::new())?;
+    run(&opts, &Bars::with_stage_lines())?;
     Ok(out.join(if cli.train_only { "training.json" } else { "results.json" }))
 }

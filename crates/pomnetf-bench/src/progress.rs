@@ -11,12 +11,21 @@ use pomnetf_geometry::progress::Progress;
 #[derive(Debug, Default)]
 pub struct Bars {
     current: Mutex<Option<(ProgressBar, String)>>,
+    /// Stages without a total are printed as a line each (a log of the run's stages).
+    stage_lines: bool,
 }
 
 impl Bars {
     /// No bar until the first stage starts.
     pub fn new() -> Bars {
         Bars::default()
+    }
+
+    /// Bars for the stages with a total; each stage without one (`total` 0) printed as one
+    /// line on stderr instead of a spinner, so that a log keeps them (`pomnetf-bench`'s
+    /// `[profile] scene: stage` lines).
+    pub fn with_stage_lines() -> Bars {
+        Bars { stage_lines: true, ..Bars::default() }
     }
 
     fn with(&self, f: impl FnOnce(&ProgressBar, &str)) {
@@ -29,6 +38,11 @@ impl Bars {
 
 impl Progress for Bars {
     fn start(&self, label: &str, total: u64) {
+        if self.stage_lines && total == 0 {
+            self.finish();
+            eprintln!("{label}");
+            return;
+        }
         let bar = if total > 0 { ProgressBar::new(total) } else { ProgressBar::new_spinner() };
         let template = if total > 0 {
             "{msg} [{elapsed_precise}] {wide_bar} {pos}/{len} ({per_sec}, eta {eta})"
