@@ -449,8 +449,8 @@ mod tests {
         let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
         let base = read_report(&root.join("data/bench/baseline.json")).unwrap();
         assert_eq!(base.build, "debug", "CI builds the dev profile");
-        let src =
-            std::fs::read_to_string(root.join("crates/pomnetf-bench/src/hotpaths.rs")).unwrap();
+        let src = std::fs::read_to_string(root.join("crates/pomnetf-bench/src/hotpaths/suite.rs"))
+            .unwrap();
         for p in &base.paths {
             assert!(p.ratio.is_finite() && p.ratio > 0.0, "{}: ratio {}", p.name, p.ratio);
             assert!(src.contains(&format!("\"{}\"", p.name)), "{} is not a hot path", p.name);
