@@ -6,7 +6,8 @@
 use pomnetf_geometry::Pose;
 use pomnetf_geometry::check::SettingError;
 use pomnetf_plan::{
-    Budget, FailureReason, HalfPaths, OManipConfig, PlanStats, PlanValidationConfig, RmpConfig,
+    Budget, FailureReason, HalfPaths, OManipConfig, PlanCall, PlanStats, PlanTail,
+    PlanValidationConfig, Problem, RmpConfig,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -122,4 +123,19 @@ pub(crate) fn check_planner_parts(
     omanip.check().map_err(|e| e.within("omanip"))?;
     validation.check().map_err(|e| e.within("validation"))?;
     rmp.check().map_err(|e| e.within("rmp"))
+}
+
+/// The start of a sampling baseline's call: the skeleton of a call named `name` (its tail
+/// smoothing with `rmp` when `smoothing`, validating with `validation`), and the object space
+/// its trees search, with the call's budget of `queries` clearance queries.
+pub(crate) fn sampling_call<'c, 'p, 'a>(
+    problem: &'p Problem<'a>,
+    name: &'c str,
+    (smoothing, rmp): (bool, &'c RmpConfig),
+    validation: &'c PlanValidationConfig,
+    queries: usize,
+) -> (PlanCall<'c, 'p, 'a>, ObjectSpace<'p, 'a>) {
+    let tail = PlanTail::now(name, smoothing, rmp, validation);
+    let space = ObjectSpace::new(problem, &validation.object).with_query_budget(queries);
+    (PlanCall::new(problem, tail), space)
 }

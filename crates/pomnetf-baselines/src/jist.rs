@@ -44,15 +44,15 @@ use pomnetf_geometry::check::{self, SettingError};
 use pomnetf_geometry::sample::uniform_pose;
 use pomnetf_geometry::{Pose, Real};
 use pomnetf_plan::{
-    Budget, FailureReason, FlowStats, FlowStop, OManipConfig, PlanCall, PlanOutcome, PlanStats,
-    PlanTail, PlanValidationConfig, Planner, Problem, Result, RmpConfig,
+    Budget, FailureReason, FlowStats, FlowStop, OManipConfig, PlanOutcome, PlanStats,
+    PlanValidationConfig, Planner, Problem, Result, RmpConfig,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
 use crate::halves::check_planner_parts;
-use crate::halves::{Half, TreeBudget, TreeHalves};
+use crate::halves::{Half, TreeBudget, TreeHalves, sampling_call};
 use crate::navigation::{NavigationConfig, NavigationFunction};
 use crate::nn::PoseTree;
 use crate::shortcut::shortcut_path;
@@ -195,15 +195,15 @@ impl Planner for Jist {
 
     fn plan(&self, problem: &Problem<'_>) -> Result<PlanOutcome> {
         let cfg = &self.cfg;
-        let tail = PlanTail::now(self.name(), cfg.smoothing, &cfg.rmp, &cfg.validation);
-        let call = PlanCall::new(problem, tail);
+        let smoothing = (cfg.smoothing, &cfg.rmp);
+        let queries = cfg.max_clearance_queries;
+        let (call, space) =
+            sampling_call(problem, self.name(), smoothing, &cfg.validation, queries);
         if let Some(refused) = call.refuse() {
             return Ok(refused);
         }
         let deadline = call.deadline();
         let mut stats = PlanStats::default();
-        let space = ObjectSpace::new(problem, &cfg.validation.object)
-            .with_query_budget(cfg.max_clearance_queries);
         let path_started = Instant::now();
         let [from, to] = call.ends(cfg.omanip.lift_height);
         let (from, to) = (&from, &to);

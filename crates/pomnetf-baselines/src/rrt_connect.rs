@@ -41,11 +41,10 @@ use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
 use crate::halves::check_planner_parts;
-use crate::halves::{Half, TreeBudget, TreeHalves};
+use crate::halves::{Half, TreeBudget, TreeHalves, sampling_call};
 use crate::nn::PoseTree;
 use crate::shortcut::shortcut_path;
 use crate::space::ObjectSpace;
-use pomnetf_plan::{PlanCall, PlanTail};
 
 /// RRT-Connect over object poses, then OManip, smoothing and the shared validation.
 #[derive(Debug, Clone)]
@@ -176,15 +175,15 @@ impl Planner for RrtConnect {
 
     fn plan(&self, problem: &Problem<'_>) -> Result<PlanOutcome> {
         let cfg = &self.cfg;
-        let tail = PlanTail::now(self.name(), cfg.smoothing, &cfg.rmp, &cfg.validation);
-        let call = PlanCall::new(problem, tail);
+        let smoothing = (cfg.smoothing, &cfg.rmp);
+        let queries = cfg.max_clearance_queries;
+        let (call, space) =
+            sampling_call(problem, self.name(), smoothing, &cfg.validation, queries);
         if let Some(refused) = call.refuse() {
             return Ok(refused);
         }
         let deadline = call.deadline();
         let mut stats = PlanStats::default();
-        let space = ObjectSpace::new(problem, &cfg.validation.object)
-            .with_query_budget(cfg.max_clearance_queries);
         let path_started = Instant::now();
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
         // The tree joins the poses lifted off the ends that are rests (`pomnetf_plan::rest`).
