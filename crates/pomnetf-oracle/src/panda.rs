@@ -70,11 +70,20 @@ pub fn ours() -> OracleRobot {
         .expect("our Panda's URDF loads")
 }
 
-/// `../shared/assets/robots/panda` beside the repository, if it is there.
+/// `../shared/assets/robots/panda` beside the repository, if it is there. With
+/// `POMNETF_REQUIRE_SHARED=1` (which `.ci/run` sets, as for `pomnetf_testkit::shared`) a missing
+/// folder is a panic, so a check with the real Panda is never skipped in CI.
 pub fn shared_dir() -> Option<PathBuf> {
     let dir =
         PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/assets/robots/panda"));
-    dir.join("panda.urdf").exists().then_some(dir)
+    let found = dir.join("panda.urdf").exists();
+    let required = std::env::var("POMNETF_REQUIRE_SHARED").is_ok_and(|v| v == "1");
+    assert!(
+        found || !required,
+        "{} not found, and POMNETF_REQUIRE_SHARED=1 requires it (the real Panda's check)",
+        dir.display()
+    );
+    found.then_some(dir)
 }
 
 /// The franka_description Panda of [`shared_dir`] (its collision meshes as convex hulls), its
