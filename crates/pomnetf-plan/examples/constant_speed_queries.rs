@@ -9,7 +9,7 @@ use pomnetf_geometry::distance::signed_distance;
 use pomnetf_geometry::{ConstantSpeedField, Object, Pose, PoseMetric, Scene};
 use pomnetf_kinematics::Robot;
 use pomnetf_kinematics::grasp::{GraspConfig, Gripper, sample_grasps_seeded};
-use pomnetf_plan::{FieldPlanner, FieldPlannerConfig, PlanOutcome, Planner, Problem};
+use pomnetf_plan::{FieldPlanner, FieldPlannerConfig, Limits, PlanOutcome, Planner, Problem};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -50,7 +50,12 @@ fn main() {
     let mut every_total = Vec::new();
     for _ in 0..queries {
         let (start, goal) = (random_free_pose(), random_free_pose());
-        let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal).unwrap();
+        // The work budgets decide, not the clock (the default 5 s would make the counts depend
+        // on the machine and its load).
+        let problem = Problem::new(&scene, &object, &robot, &grasps, start, goal)
+            .unwrap()
+            .with_limits(Limits { time_s: 120.0 })
+            .unwrap();
         let outcome = planner.plan(&problem).unwrap();
         let t = outcome.stats().timings;
         every_total.push(t.total_s);
