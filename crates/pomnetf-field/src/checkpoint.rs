@@ -159,10 +159,10 @@ pub fn load_weights_into(path: &Path, varmap: &VarMap) -> Result<()> {
             .map_err(|_| bad(CheckpointErrorKind::MissingTensor { name: name.clone() }))?;
         if view.shape() != var.dims() || view.dtype() != Dtype::F32 {
             return Err(bad(CheckpointErrorKind::TensorShape {
-                name: name.clone(),
-                found_dtype: format!("{:?}", view.dtype()),
-                found_shape: view.shape().to_vec(),
-                expected_shape: var.dims().to_vec(),
+                name: name.as_str().into(),
+                found_dtype: format!("{:?}", view.dtype()).into(),
+                found_shape: view.shape().into(),
+                expected_shape: var.dims().into(),
             }));
         }
         let values: Vec<f32> = view

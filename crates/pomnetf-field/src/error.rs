@@ -79,13 +79,13 @@ pub enum CheckpointErrorKind {
     )]
     TensorShape {
         /// The tensor's name.
-        name: String,
+        name: Box<str>,
         /// Its type in the file.
-        found_dtype: String,
+        found_dtype: Box<str>,
         /// Its shape in the file.
-        found_shape: Vec<usize>,
+        found_shape: Box<[usize]>,
         /// The shape the architecture needs.
-        expected_shape: Vec<usize>,
+        expected_shape: Box<[usize]>,
     },
     /// A tensor holds NaN or infinite values.
     #[error("tensor `{name}` holds non-finite values")]
