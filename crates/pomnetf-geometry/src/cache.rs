@@ -199,8 +199,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 }
 
 /// FNV-1a 64 of `bytes` as 16 hex digits: a stable digest for cache keys (not cryptographic);
-/// [`crate::Scene::digest`] and [`crate::Object::digest`] use it.
-pub(crate) fn digest_hex(bytes: &[u8]) -> String {
+/// [`crate::Scene::digest`], [`crate::Object::digest`] and the kinematics' cache keys use it.
+pub fn digest_hex(bytes: &[u8]) -> String {
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
     for b in bytes {
         hash ^= u64::from(*b);

@@ -12,6 +12,7 @@
 
 use std::path::{Path, PathBuf};
 
+pub(crate) use pomnetf_geometry::cache::digest_hex;
 use pomnetf_geometry::math::{Isometry3, Real, Vector3};
 use rand::Rng;
 
@@ -422,16 +423,6 @@ fn reach_bound(frames: &[Frame], joints: &[Joint], chain: &[usize]) -> Real {
         }
     }
     res
-}
-
-/// FNV-1a, 64 bits, as 16 hex digits (the digests of caches).
-pub(crate) fn digest_hex(bytes: &[u8]) -> String {
-    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        hash ^= u64::from(*b);
-        hash = hash.wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{hash:016x}")
 }
 
 #[cfg(test)]

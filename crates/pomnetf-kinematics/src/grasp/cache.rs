@@ -34,7 +34,7 @@ pub struct CachedGrasps {
 /// the seed and the sampler's version, as `<16 hex digits>-<16 hex digits>`.
 pub fn cache_key(object: &Object, gripper: &Gripper, cfg: &GraspConfig, seed: u64) -> String {
     let settings = format!("sampler {SAMPLER_VERSION}|{gripper:?}|{cfg:?}|seed {seed}");
-    format!("{}-{}", object.digest(), fnv1a_hex(settings.as_bytes()))
+    format!("{}-{}", object.digest(), pomnetf_geometry::cache::digest_hex(settings.as_bytes()))
 }
 
 /// The cache file of `object` in `cache_dir`: `<name>.grasps.json`, with the characters of the
@@ -211,14 +211,4 @@ impl GraspRecord {
             com_distance: self.com_distance,
         }
     }
-}
-
-/// FNV-1a of `bytes` as 16 hex digits (the hash `Object::digest` uses).
-fn fnv1a_hex(bytes: &[u8]) -> String {
-    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        hash ^= u64::from(*b);
-        hash = hash.wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{hash:016x}")
 }
